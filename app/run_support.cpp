@@ -210,6 +210,7 @@ RunSummary execute(Case& c, const fs::path& folder, bool quiet, std::vector<RunO
   summary.result = run_simulation<2>(c.run, c.particles, observers, &stop_requested);
   summary.process_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - program_start).count();
+  summary.peak_memory_bytes = peak_resident_bytes();
   write_summary(folder / "summary.json", summary);
   return summary;
 }
@@ -237,6 +238,9 @@ void print_run_report(const RunSummary& s, const fs::path& folder, bool quiet) {
                          100 * sec / std::max(r.stages.total(), 1e-300));
   }
   fmt::print("time split  {}\n", split);
+  if (s.peak_memory_bytes > 0)
+    fmt::print("memory      {:.1f} MB peak, {:.0f} B per particle\n", 1e-6 * s.peak_memory_bytes,
+               static_cast<double>(s.peak_memory_bytes) / std::max<Index>(particles, 1));
   if (r.particles_lost > 0) fmt::print("lost        {} particles left the domain\n", r.particles_lost);
   fmt::print("output      {}\n", folder.string());
 }

@@ -7,6 +7,7 @@ add_custom_target(mps_build_info
   COMMENT "Recording the git commit")
 
 add_library(mps_lib STATIC
+  pressure/conjugate_gradient.cpp
   pressure/linear_solver.cpp
   time/semi_implicit_step.cpp
   time/run_loop.cpp

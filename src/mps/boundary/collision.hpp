@@ -23,7 +23,7 @@ struct CollisionSettings {
 /// against another fluid particle (equal masses) and 1 against a wall, dummy or body particle (held fixed).
 template <int Dim>
 Vec<Dim> collision_velocity_change_at(Index i, std::span<const Vec<Dim>> x, std::span<const Vec<Dim>> u,
-                                      std::span<const ParticleKind> kind, const NeighborList& neighbors,
+                                      std::span<const ParticleKind> kind, NeighborView neighbors,
                                       Real distance, Real restitution, Index& collisions) {
   Vec<Dim> du = Vec<Dim>::Zero();
   const Real d2 = distance * distance;
@@ -45,7 +45,7 @@ Vec<Dim> collision_velocity_change_at(Index i, std::span<const Vec<Dim>> x, std:
 /// positions by dt du. Returns the number of colliding pairs seen from the fluid side.
 template <int Dim>
 Index apply_collisions(Index n, std::span<Vec<Dim>> x, std::span<Vec<Dim>> u,
-                       std::span<const ParticleKind> kind, const NeighborList& neighbors, Real distance,
+                       std::span<const ParticleKind> kind, NeighborView neighbors, Real distance,
                        Real restitution, Real dt, std::vector<Vec<Dim>>& scratch) {
   scratch.resize(n);
   std::span<const Vec<Dim>> xc(x.data(), x.size()), uc(u.data(), u.size());

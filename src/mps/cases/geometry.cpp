@@ -30,6 +30,11 @@ class PointSet {
       }
     return -1;
   }
+  /// Accepts x whatever is near it.
+  void add(const Vec<2>& x) {
+    grid_[key(cell(x[0]), cell(x[1]))].push_back(static_cast<Index>(points_.size()));
+    points_.push_back(x);
+  }
   /// Accepts x unless a point is already there; returns whether it was accepted.
   bool insert(const Vec<2>& x) {
     if (find(x) >= 0) return false;
@@ -110,6 +115,26 @@ std::vector<LayeredPoint> wall_points(const WallPolyline& w, Real l0) {
   return out;
 }
 
+/// True when x lies on the solid side of the wall, judged from the segment nearest to it.
+bool on_solid_side(const WallPolyline& w, const Vec<2>& x) {
+  const std::size_t n_points = w.points.size();
+  const std::size_t n_segments = w.closed ? n_points : n_points - 1;
+  Real best = std::numeric_limits<Real>::max();
+  bool solid = false;
+  for (std::size_t s = 0; s < n_segments; ++s) {
+    const Vec<2> a = w.points[s], b = w.points[(s + 1) % n_points];
+    const Vec<2> t = b - a;
+    const Real u = std::clamp((x - a).dot(t) / t.squaredNorm(), Real(0), Real(1));
+    const Real d = (a + u * t - x).squaredNorm();
+    if (d < best) {
+      best = d;
+      const Real cross = t[0] * (x - a)[1] - t[1] * (x - a)[0];  // > 0: x on the left
+      solid = w.solid_on_right ? cross < 0 : cross > 0;
+    }
+  }
+  return solid;
+}
+
 }  // namespace
 
 WallPolyline box_wall(const Vec<2>& lower, const Vec<2>& upper, bool open_top, int wall_layers,
@@ -133,6 +158,7 @@ ParticleSet<2> build_particles(const Geometry& geometry, Real l0) {
   ParticleSet<2> p;
   std::vector<InputProblem> problems;
   PointSet taken(0.5 * l0);
+  PointSet wall_neighbourhood(0.75 * l0);
   Vec<2> wall_lower = Vec<2>::Constant(std::numeric_limits<Real>::max());
   Vec<2> wall_upper = Vec<2>::Constant(std::numeric_limits<Real>::lowest());
   for (std::size_t k = 0; k < geometry.walls.size(); ++k) {
@@ -141,6 +167,7 @@ ParticleSet<2> build_particles(const Geometry& geometry, Real l0) {
       const auto kind =
           point.layer < geometry.walls[k].wall_layers ? ParticleKind::wall : ParticleKind::dummy;
       p.add(point.x, kind, static_cast<std::int32_t>(k));
+      wall_neighbourhood.add(point.x);
       wall_lower = wall_lower.cwiseMin(point.x);
       wall_upper = wall_upper.cwiseMax(point.x);
     }
@@ -168,6 +195,10 @@ ParticleSet<2> build_particles(const Geometry& geometry, Real l0) {
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const Vec<2> x = block.lower + Vec<2>((i + 0.5) * l0, (j + 0.5) * l0);
+        if (block.clip_to_walls && (wall_neighbourhood.find(x) >= 0 ||
+                                    std::any_of(geometry.walls.begin(), geometry.walls.end(),
+                                                [&](const WallPolyline& w) { return on_solid_side(w, x); })))
+          continue;
         if (n_wall > 0 && !reported) {
           const bool outside =
               (x.array() < wall_lower.array()).any() || (x.array() > wall_upper.array()).any();
@@ -186,6 +217,7 @@ ParticleSet<2> build_particles(const Geometry& geometry, Real l0) {
       }
   }
   if (!problems.empty()) throw InputError(problems);
+  p.shrink_to_fit();
   return p;
 }
 

@@ -11,6 +11,9 @@ namespace mps {
 /// A rectangle filled with fluid particles at lower + (i + 1/2) l0 (every centre inside the rectangle).
 struct FluidRectangle {
   Vec<2> lower = Vec<2>::Zero(), upper = Vec<2>::Zero();  ///< [m]
+  /// Drop the particles on the solid side of a wall or closer than 0.75 l0 to a wall particle (water over a
+  /// beach), instead of refusing the block.
+  bool clip_to_walls = false;
 };
 
 /// A wall traced along its fluid-side surface. Layer m (m = 0, 1, ...) lies at (m + 1/2) l0 from that surface

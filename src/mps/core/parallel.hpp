@@ -55,3 +55,19 @@ inline Index exclusive_scan(const std::vector<Index>& counts, std::vector<Index>
 }
 
 }  // namespace mps
+
+namespace mps {
+
+/// Resizes a vector whose content is about to be overwritten entirely: when it must grow, the old storage is
+/// freed before the new one is taken (no copy, never both at once) and 5% headroom is kept for the next
+/// steps.
+template <class T>
+void resize_for_overwrite(std::vector<T>& v, std::size_t size) {
+  if (v.capacity() < size) {
+    std::vector<T>().swap(v);
+    v.reserve(size + size / 20);
+  }
+  v.resize(size);
+}
+
+}  // namespace mps

@@ -43,6 +43,18 @@ class ParticleSet {
     return n_active_ - 1;
   }
 
+  /// Releases the capacity that growing by `add` left over (up to half of every array).
+  void shrink_to_fit() {
+    position.shrink_to_fit();
+    velocity.shrink_to_fit();
+    pressure.shrink_to_fit();
+    number_density.shrink_to_fit();
+    kind.shrink_to_fit();
+    free_surface.shrink_to_fit();
+    id.shrink_to_fit();
+    group.shrink_to_fit();
+  }
+
   /// All particles, active and lost.
   Index size() const { return static_cast<Index>(position.size()); }
   /// Particles taking part in the simulation: indices [0, n_active()).

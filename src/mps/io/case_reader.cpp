@@ -425,8 +425,11 @@ void read_pressure(TableReader& r, Case& c) {
   step.source.gamma = r.number("gamma", 0.01, positive);
   step.source.c_s = r.number("c_s", 2.0, positive);
   step.alpha = r.number("alpha", 1e-8, non_negative);
-  step.solver.method =
-      r.choice<SolverMethod>("solver", "cg-jacobi", {{"cg-jacobi", SolverMethod::cg_jacobi}});
+  step.solver.method = r.choice<SolverMethod>("solver", "cg-two-level",
+                                              {{"cg-two-level", SolverMethod::cg_two_level},
+                                               {"cg-jacobi", SolverMethod::cg_jacobi},
+                                               {"eigen-cg-jacobi", SolverMethod::eigen_cg_jacobi}});
+  step.solver.coarse_cell = r.number("coarse_cell", 4.0, at_least(2.0));
   step.solver.tolerance = r.number("tolerance", 1e-8, Range{0, 1, true, true});
   step.solver.max_iterations = static_cast<Index>(r.integer("max_iterations", 4000, between(1, 1e7)));
 }
@@ -507,7 +510,8 @@ void read_geometry(TableReader g, Case& c) {
   if (fluid.empty()) g.problem("fluid", "missing: a case needs at least one [[geometry.fluid]] block");
   for (auto& f : fluid) {
     f.choice<int>("type", "rectangle", {{"rectangle", 0}});
-    FluidRectangle block{f.point("min", std::nullopt), f.point("max", std::nullopt)};
+    FluidRectangle block{f.point("min", std::nullopt), f.point("max", std::nullopt),
+                         f.boolean("clip_to_walls", false)};
     if ((block.upper.array() <= block.lower.array()).any())
       f.problem("max", "must be greater than min in every component");
     f.finish();
@@ -603,7 +607,7 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
     step.radii.gradient = r.number("gradient_radius", 2.1, radius);
     step.radii.divergence = r.number("divergence_radius", 2.1, radius);
     step.radii.laplacian = r.number("laplacian_radius", 4.0, radius);
-    step.neighbor_skin = r.number("neighbor_skin", 0.2, between(0, 2));
+    step.neighbor_skin = r.number("neighbor_skin", 0.4, between(0, 2));
     r.finish();
   }
   {

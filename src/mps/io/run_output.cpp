@@ -1,8 +1,12 @@
 #include "mps/io/run_output.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -115,6 +119,9 @@ void write_summary(const std::filesystem::path& path, const RunSummary& s) {
       {"snapshots", r.snapshots},
       {"wall_seconds", r.wall_seconds},
       {"process_seconds", s.process_seconds},
+      {"peak_memory_bytes", static_cast<int64_t>(s.peak_memory_bytes)},
+      {"peak_memory_bytes_per_particle",
+       static_cast<double>(s.peak_memory_bytes) / std::max<Index>(particles, 1)},
       {"seconds_per_step", r.wall_seconds / std::max<Index>(r.steps, 1)},
       {"microseconds_per_particle_step", 1e6 * r.wall_seconds / particle_steps},
       {"time_per_stage", stages},
@@ -134,6 +141,14 @@ void write_summary(const std::filesystem::path& path, const RunSummary& s) {
   std::ostringstream out;
   out << toml::json_formatter{doc} << "\n";
   write_file_atomically(path, out.str());
+}
+
+long long peak_resident_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) return 1024LL * std::atoll(line.c_str() + 6);
+  return 0;
 }
 
 void clear_run_folder(const std::filesystem::path& folder) {

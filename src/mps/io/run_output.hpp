@@ -56,7 +56,8 @@ struct RunSummary {
   std::string git_commit;
   std::string resolved_toml;  ///< embedded as "settings"
   int threads = 1;
-  double process_seconds = 0;  ///< from the start of the program to the summary
+  double process_seconds = 0;       ///< from the start of the program to the summary
+  long long peak_memory_bytes = 0;  ///< peak resident memory of the process (VmHWM), 0 where unknown
   Index fluid = 0, wall = 0, dummy = 0, rigid = 0;
   struct Radius {
     std::string name;
@@ -65,6 +66,9 @@ struct RunSummary {
   std::vector<Radius> radii;
   RunResult result;
 };
+
+/// Peak resident memory of this process so far [bytes] (VmHWM of /proc/self/status; 0 where unavailable).
+long long peak_resident_bytes();
 
 /// Writes summary.json (atomically).
 void write_summary(const std::filesystem::path& path, const RunSummary& summary);

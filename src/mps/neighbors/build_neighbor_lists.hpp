@@ -1,8 +1,10 @@
 #pragma once
-/// One sweep over the cell list that fills the neighbour lists of several radii at once.
-#include <omp.h>
+/// Two sweeps over the cell list that fill the nested neighbour list of several radii.
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "mps/core/parallel.hpp"
@@ -11,61 +13,101 @@
 
 namespace mps {
 
-/// Fills `lists` (each with its `radius` set) for the rows i in [0, n) with `has_row(i)`, from a cell list
-/// built over the same points with a cell size of at least the largest radius. Candidates are tested once per
-/// pair with the strict test |r_ij|^2 < radius^2. Rows come out sorted when the points were renumbered in
-/// cell order; pass `sort_rows` otherwise.
-template <int Dim, class RowFilter>
-void build_neighbor_lists(const CellList<Dim>& cells, std::span<const Vec<Dim>> x, RowFilter&& has_row,
-                          std::span<NeighborList*> lists, bool sort_rows) {
+namespace detail {
+
+/// The two sweeps for a compile-time number of radii, so that the per-level counters and write pointers live
+/// in registers: every candidate updates all of them without a branch.
+template <int Levels, int Dim, class RowFilter>
+void build_nested_lists(const CellList<Dim>& cells, std::span<const Vec<Dim>> x, RowFilter&& has_row,
+                        NeighborList& list, bool sort_rows) {
   const Index n = static_cast<Index>(x.size());
-  const int n_lists = static_cast<int>(lists.size());
-  Real max_radius = 0;
-  for (auto* l : lists) max_radius = std::max(max_radius, l->radius);
-  const int reach = static_cast<int>(std::ceil(max_radius / cells.cell_size() - 1e-12));
-  std::vector<Real> radius2(n_lists);
-  for (int k = 0; k < n_lists; ++k) radius2[k] = lists[k]->radius * lists[k]->radius;
-
-  // Each thread fills a contiguous block of rows into its own buffers; the blocks are then concatenated.
-  const int n_threads = thread_count();
-  std::vector<std::vector<std::vector<Index>>> buffers(n_threads, std::vector<std::vector<Index>>(n_lists));
-  for (auto* l : lists) l->offset.assign(n + 1, 0);
-
-#pragma omp parallel num_threads(n_threads)
+  const int reach = static_cast<int>(std::ceil(list.radius.back() / cells.cell_size() - 1e-12));
+  std::array<Real, Levels> radius2{};
+  for (int k = 0; k < Levels; ++k) radius2[k] = list.radius[k] * list.radius[k];
+  const Index* sorted = cells.sorted().data();
+  // first sweep: within[k] counts the candidates inside radius k (i itself included, then removed); the
+  // count of each level goes to level_end (all levels but the last), the row length to offset
+  list.offset.assign(n + 1, 0);
+  list.level_end.resize(Levels - 1);
+  for (auto& e : list.level_end) e.assign(n, 0);
+  parallel_for(n, [&](Index i) {
+    if (!has_row(i)) return;
+    const Vec<Dim> xi = x[i];
+    std::array<Index, Levels> within{};
+    cells.for_each_run_near(xi, reach, [&](Index first, Index last) {
+      for (Index k = first; k < last; ++k) {
+        const Real r2 = (x[sorted[k]] - xi).squaredNorm();
+        for (int l = 0; l < Levels; ++l) within[l] += r2 < radius2[l];
+      }
+    });
+    for (int l = 0; l + 1 < Levels; ++l)
+      list.level_end[l][i] = within[l] - 1 - (l > 0 ? within[l - 1] - 1 : 0);
+    list.offset[i + 1] = within[Levels - 1] - 1;
+  });
+  for (Index i = 0; i < n; ++i) list.offset[i + 1] += list.offset[i];
+  resize_for_overwrite(list.index, static_cast<std::size_t>(list.offset[n]));
+  // second sweep: each candidate is written at every level's next free place of a per-thread row buffer,
+  // and that place advances for the level it belongs to; the buffer is then copied into the row
+#pragma omp parallel
   {
-    const int t = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
-    const Index first = static_cast<Index>((static_cast<long long>(n) * t) / nt);
-    const Index last = static_cast<Index>((static_cast<long long>(n) * (t + 1)) / nt);
-    auto& mine = buffers[t];
-    for (int k = 0; k < n_lists; ++k) mine[k].reserve(static_cast<std::size_t>(last - first) * 32);
-    for (Index i = first; i < last; ++i) {
-      if (!has_row(i)) continue;
+    std::vector<Index> buffer;
+#pragma omp for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      std::array<Index, Levels + 1> start{};
+      start[0] = list.offset[i];
+      for (int l = 0; l + 1 < Levels; ++l) {
+        start[l + 1] = start[l] + list.level_end[l][i];
+        list.level_end[l][i] = start[l + 1];
+      }
+      start[Levels] = list.offset[i + 1];
+      if (!has_row(i)) continue;  // an empty row: every segment ends where it starts
+      // segment l of the buffer starts at start[l] - start[0] + l (one spare place per segment)
+      buffer.resize(static_cast<std::size_t>(start[Levels] - start[0] + Levels));
+      std::array<Index*, Levels> out{};
+      for (int l = 0; l < Levels; ++l) out[l] = buffer.data() + (start[l] - start[0]) + l;
       const Vec<Dim> xi = x[i];
-      std::array<std::size_t, 8> row_begin{};
-      for (int k = 0; k < n_lists; ++k) row_begin[k] = mine[k].size();
-      cells.for_each_near(xi, reach, [&](Index j) {
-        if (j == i) return;
-        const Real r2 = (x[j] - xi).squaredNorm();
-        for (int k = 0; k < n_lists; ++k)
-          if (r2 < radius2[k]) mine[k].push_back(j);
+      cells.for_each_run_near(xi, reach, [&](Index first, Index last) {
+        for (Index k = first; k < last; ++k) {
+          const Index j = sorted[k];
+          const Real r2 = (x[j] - xi).squaredNorm();
+          const bool other = j != i;
+          for (int l = 0; l < Levels; ++l) {
+            *out[l] = j;
+            out[l] += other && r2 < radius2[l] && (l == 0 || r2 >= radius2[l > 0 ? l - 1 : 0]);
+          }
+        }
       });
-      for (int k = 0; k < n_lists; ++k) {
-        if (sort_rows) std::sort(mine[k].begin() + row_begin[k], mine[k].end());
-        lists[k]->offset[i + 1] = static_cast<Index>(mine[k].size() - row_begin[k]);
+      for (int l = 0; l < Levels; ++l) {
+        const Index* from = buffer.data() + (start[l] - start[0]) + l;
+        Index* to = list.index.data() + start[l];
+        std::copy(from, from + (start[l + 1] - start[l]), to);
+        if (sort_rows) std::sort(to, to + (start[l + 1] - start[l]));
       }
     }
   }
-  for (int k = 0; k < n_lists; ++k) {
-    auto& off = lists[k]->offset;
-    for (Index i = 0; i < n; ++i) off[i + 1] += off[i];
-    lists[k]->index.resize(off[n]);
-    // thread t's rows start where the offsets say; copy its buffer there
-    Index at = 0;
-    for (int t = 0; t < n_threads; ++t) {
-      std::copy(buffers[t][k].begin(), buffers[t][k].end(), lists[k]->index.begin() + at);
-      at += static_cast<Index>(buffers[t][k].size());
-    }
+}
+
+}  // namespace detail
+
+/// Fills `list` (its increasing `radius` set, 1 to 4 radii) for the rows i in [0, n) with `has_row(i)`, from
+/// a cell list built over the same points. The first sweep counts each row's neighbours per radius, the
+/// second writes them in place, so that no list is ever held twice (it is the largest array of a run).
+/// Candidates are tested with the strict test |r_ij|^2 < radius^2. Each segment of a row comes out in
+/// increasing index order when the points were renumbered in cell order; pass `sort_rows` otherwise.
+template <int Dim, class RowFilter>
+void build_neighbor_lists(const CellList<Dim>& cells, std::span<const Vec<Dim>> x, RowFilter&& has_row,
+                          NeighborList& list, bool sort_rows) {
+  switch (list.radius.size()) {
+    case 1:
+      return detail::build_nested_lists<1>(cells, x, has_row, list, sort_rows);
+    case 2:
+      return detail::build_nested_lists<2>(cells, x, has_row, list, sort_rows);
+    case 3:
+      return detail::build_nested_lists<3>(cells, x, has_row, list, sort_rows);
+    case 4:
+      return detail::build_nested_lists<4>(cells, x, has_row, list, sort_rows);
+    default:
+      throw std::invalid_argument("1 to 4 neighbour radii");
   }
 }
 

@@ -93,6 +93,17 @@ class CellList {
     });
   }
 
+  /// Calls g(first, last) for each run of cells along x within `reach` cells of the cell of x: the points of
+  /// a run are the contiguous range [first, last) of sorted().
+  template <class G>
+  void for_each_run_near(const Vec<Dim>& x, int reach, G&& g) const {
+    const Coord c = coord_of(x);
+    Coord a, b;
+    for (int d = 0; d < Dim; ++d)
+      a[d] = std::max(0, c[d] - reach), b[d] = std::min(dims_[d] - 1, c[d] + reach);
+    for_each_row(a, b, g);
+  }
+
   /// Calls g(first, last) for each run of cells along x in the block [a, b]: the points of a run are the
   /// contiguous range [first, last) of sorted().
   template <class G>

@@ -1,5 +1,5 @@
 #pragma once
-/// Compressed neighbour lists (CSR: offsets and indices), one list per search radius.
+/// Neighbour lists of several nested radii in one compressed array (CSR: offsets and indices).
 #include <span>
 #include <vector>
 
@@ -7,19 +7,38 @@
 
 namespace mps {
 
-/// For each particle i, the particles j != i found within `radius` when the list was built, in increasing
-/// index order. Operators apply their own distance test to the current positions (see `Weight::within`), so a
-/// list built with a skin stays valid while particles move less than half the skin.
+/// For each particle i, the particles j != i found within the largest search radius when the list was built.
+/// The radii are nested: a row holds first the neighbours within the smallest radius, then those within the
+/// next one but not the smaller, and so on, each segment in increasing index order; `level_end[k][i]` is
+/// where row i's neighbours within radius k end. One array thus serves every radius (the 2.1 l0 list is the
+/// start of the 4 l0 one). Operators apply their own distance test to the current positions (see
+/// `Weight::within`), so a list built with a skin stays valid while particles move less than half the skin.
 struct NeighborList {
-  Real radius = 0;            ///< search radius the list was built with [m] (kernel radius plus skin)
-  std::vector<Index> offset;  ///< neighbours of i are index[offset[i] .. offset[i + 1])
+  std::vector<Real> radius;   ///< search radii, increasing (kernel radius plus skin) [m]
+  std::vector<Index> offset;  ///< row i is index[offset[i] .. offset[i + 1])
   std::vector<Index> index;
+  std::vector<std::vector<Index>>
+      level_end;  ///< for all radii but the largest: end of the neighbours within it
 
-  std::span<const Index> of(Index i) const {
-    return {index.data() + offset[i], static_cast<std::size_t>(offset[i + 1] - offset[i])};
+  /// The neighbours of i within radius number `level`.
+  std::span<const Index> of(Index i, int level) const {
+    const Index end = level + 1 == static_cast<int>(radius.size()) ? offset[i + 1] : level_end[level][i];
+    return {index.data() + offset[i], static_cast<std::size_t>(end - offset[i])};
   }
   Index n_rows() const { return offset.empty() ? 0 : static_cast<Index>(offset.size()) - 1; }
-  Index n_pairs() const { return offset.empty() ? 0 : offset.back(); }
+};
+
+/// The list of one radius of a NeighborList: what the operators use.
+class NeighborView {
+ public:
+  NeighborView(const NeighborList& list, int level) : list_(&list), level_(level) {}
+  std::span<const Index> of(Index i) const { return list_->of(i, level_); }
+  Real radius() const { return list_->radius[level_]; }
+  Index n_rows() const { return list_->n_rows(); }
+
+ private:
+  const NeighborList* list_;
+  int level_;
 };
 
 }  // namespace mps

@@ -30,16 +30,15 @@ class NeighborSearch {
     kernel_radii.erase(std::unique(kernel_radii.begin(), kernel_radii.end(),
                                    [](Real a, Real b) { return std::abs(a - b) <= 1e-12 * std::max(a, b); }),
                        kernel_radii.end());
-    if (kernel_radii.empty() || kernel_radii.size() > 8) throw std::invalid_argument("1 to 8 kernel radii");
+    if (kernel_radii.empty() || kernel_radii.size() > 4) throw std::invalid_argument("1 to 4 kernel radii");
     kernel_radii_ = kernel_radii;
-    lists_.resize(kernel_radii.size());
-    for (std::size_t k = 0; k < lists_.size(); ++k) lists_[k].radius = kernel_radii[k] + settings_.skin;
+    for (Real r : kernel_radii) list_.radius.push_back(r + settings_.skin);
   }
 
   /// The list that serves kernel radius r [m] (one of the radii given at construction).
-  const NeighborList& list(Real r) const {
+  NeighborView list(Real r) const {
     for (std::size_t k = 0; k < kernel_radii_.size(); ++k)
-      if (std::abs(kernel_radii_[k] - r) <= 1e-12 * r) return lists_[k];
+      if (std::abs(kernel_radii_[k] - r) <= 1e-12 * r) return {list_, static_cast<int>(k)};
     throw std::invalid_argument("no neighbour list for this radius");
   }
 
@@ -51,16 +50,18 @@ class NeighborSearch {
     const Index n = p.n_active();
     if (!force && n == static_cast<Index>(reference_.size()) && !moved_beyond_skin(p)) return false;
     std::span<const Vec<Dim>> x(p.position.data(), static_cast<std::size_t>(n));
-    cells_.build(x, lists_.back().radius);
+    // cells of a third of the largest radius in 2D: the 7 x 7 cells around a particle hold 40% fewer
+    // candidates than 3 x 3 cells of the full radius, and the sweeps ran 2.8 times faster
+    // (docs/performance.md); a half in 3D, where more and smaller cells cost more per query (not yet
+    // measured)
+    cells_.build(x, list_.radius.back() / (Dim == 2 ? 3 : 2));
     if (allow_reorder) {
       p.permute_active(cells_.sorted());
       cells_.renumber_in_sorted_order();
     }
-    std::vector<NeighborList*> targets;
-    for (auto& l : lists_) targets.push_back(&l);
     const auto* kind = p.kind.data();
     build_neighbor_lists<Dim>(
-        cells_, x, [kind](Index i) { return kind[i] != ParticleKind::dummy; }, targets, !allow_reorder);
+        cells_, x, [kind](Index i) { return kind[i] != ParticleKind::dummy; }, list_, !allow_reorder);
     reference_.assign(p.position.begin(), p.position.begin() + n);
     ++n_builds_;
     return true;
@@ -83,7 +84,7 @@ class NeighborSearch {
 
   NeighborSettings settings_;
   std::vector<Real> kernel_radii_;
-  std::vector<NeighborList> lists_;
+  NeighborList list_;
   CellList<Dim> cells_;
   std::vector<Vec<Dim>> reference_;
   Index n_builds_ = 0;

@@ -16,7 +16,7 @@ namespace mps {
 template <int Dim>
 struct Stencil {
   std::span<const Vec<Dim>> x;
-  const NeighborList& neighbors;
+  NeighborView neighbors;
   Weight w;
 };
 

@@ -2,6 +2,8 @@
 
 #include <Eigen/IterativeLinearSolvers>
 
+#include "mps/pressure/conjugate_gradient.hpp"
+
 namespace mps {
 
 namespace {
@@ -15,7 +17,8 @@ class EigenJacobiCg final : public LinearSolver {
     cg_.setMaxIterations(s.max_iterations);
   }
 
-  SolveStats solve(const CsrMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
+  SolveStats solve(const CsrMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                   const CoarseSpace&) override {
     if (a.n == 0) return {};
     const auto view = a.eigen();
     cg_.compute(view);
@@ -27,7 +30,7 @@ class EigenJacobiCg final : public LinearSolver {
     return s;
   }
 
-  std::string_view name() const override { return to_string(SolverMethod::cg_jacobi); }
+  std::string_view name() const override { return to_string(SolverMethod::eigen_cg_jacobi); }
 
  private:
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<Real>>
@@ -38,15 +41,23 @@ class EigenJacobiCg final : public LinearSolver {
 
 std::string_view to_string(SolverMethod m) {
   switch (m) {
+    case SolverMethod::cg_two_level:
+      return "cg-two-level";
     case SolverMethod::cg_jacobi:
       return "cg-jacobi";
+    case SolverMethod::eigen_cg_jacobi:
+      return "eigen-cg-jacobi";
   }
   return "unknown";
 }
 
 std::unique_ptr<LinearSolver> make_linear_solver(const SolverSettings& settings) {
   switch (settings.method) {
+    case SolverMethod::cg_two_level:
+      return std::make_unique<ConjugateGradient>(settings, true);
     case SolverMethod::cg_jacobi:
+      return std::make_unique<ConjugateGradient>(settings, false);
+    case SolverMethod::eigen_cg_jacobi:
       return std::make_unique<EigenJacobiCg>(settings);
   }
   return nullptr;

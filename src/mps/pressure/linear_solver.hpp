@@ -1,6 +1,7 @@
 #pragma once
 /// Linear solvers for the pressure system, behind one small interface.
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -12,11 +13,14 @@ namespace mps {
 
 /// The available solvers, chosen by name in the case (`pressure.solver`).
 enum class SolverMethod {
-  cg_jacobi,  ///< Eigen's conjugate gradient with the diagonal (Jacobi) preconditioner
+  cg_two_level,     ///< conjugate gradient, Jacobi plus a coarse correction on aggregates of particles
+  cg_jacobi,        ///< the project's conjugate gradient with the diagonal (Jacobi) preconditioner
+  eigen_cg_jacobi,  ///< Eigen's conjugate gradient with the diagonal preconditioner (the reference)
 };
 
 struct SolverSettings {
-  SolverMethod method = SolverMethod::cg_jacobi;
+  SolverMethod method = SolverMethod::cg_two_level;
+  Real coarse_cell = 4;         ///< side of the aggregates of the two-level preconditioner, in units of l0
   Real tolerance = 1e-8;        ///< relative residual |b - A x| / |b| at which a solve stops
   Index max_iterations = 4000;  ///< a solve that reaches it without converging stops the run
 };
@@ -28,12 +32,20 @@ struct SolveStats {
   bool converged = true;
 };
 
+/// The aggregates of a two-level preconditioner: the aggregate of each row, numbered 0 .. n_aggregates - 1.
+struct CoarseSpace {
+  std::span<const Index> aggregate_of_row;
+  Index n_aggregates = 0;
+};
+
 /// Solves A x = b for a symmetric positive definite A.
 class LinearSolver {
  public:
   virtual ~LinearSolver() = default;
-  /// `x` holds the initial guess on entry (warm start) and the solution on exit.
-  virtual SolveStats solve(const CsrMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
+  /// `x` holds the initial guess on entry (warm start) and the solution on exit; `coarse` is used by the
+  /// solvers that have a coarse level and ignored by the others.
+  virtual SolveStats solve(const CsrMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                           const CoarseSpace& coarse = {}) = 0;
   virtual std::string_view name() const = 0;
 };
 

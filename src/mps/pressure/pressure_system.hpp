@@ -2,6 +2,8 @@
 /// Assembly of the pressure Poisson equation <lap P>_i - alpha rho / dt^2 P_i = source_i in its symmetric
 /// positive definite form, one row per particle that carries pressure and is not on the free surface (P = 0
 /// there).
+#include <algorithm>
+#include <array>
 #include <span>
 #include <vector>
 
@@ -11,19 +13,68 @@
 #include "mps/core/particle_kind.hpp"
 #include "mps/operators/point_operators.hpp"
 #include "mps/pressure/csr_matrix.hpp"
+#include "mps/pressure/linear_solver.hpp"
 
 namespace mps {
 
 /// The linear system of one step and the map between its rows and the particles.
 struct PressureSystem {
-  CsrMatrix matrix;                ///< A = -(lap - alpha rho / dt^2): symmetric, positive diagonal
-  Eigen::VectorXd rhs;             ///< b = -source
-  Eigen::VectorXd solution;        ///< P of the unknowns (initial guess on entry of a solve)
-  std::vector<Index> row_of;       ///< particle -> row, -1 for particles without unknown
-  std::vector<Index> particle_of;  ///< row -> particle
+  CsrMatrix matrix;                     ///< A = -(lap - alpha rho / dt^2): symmetric, positive diagonal
+  Eigen::VectorXd rhs;                  ///< b = -source
+  Eigen::VectorXd solution;             ///< P of the unknowns (initial guess on entry of a solve)
+  std::vector<Index> row_of;            ///< particle -> row, -1 for particles without unknown
+  std::vector<Index> particle_of;       ///< row -> particle
+  std::vector<Index> aggregate_of_row;  ///< coarse aggregate of each row (two-level preconditioner)
+  Index n_aggregates = 0;
 
   Index n_unknowns() const { return matrix.n; }
+  CoarseSpace coarse() const { return {aggregate_of_row, n_aggregates}; }
 };
+
+/// Groups the rows into aggregates: the rows whose particles lie in the same square (cubic) cell of side
+/// `cell` [m], numbered in the order of their first row.
+template <int Dim>
+void assign_aggregates(std::span<const Vec<Dim>> x, Real cell, PressureSystem& sys) {
+  const Index rows = sys.n_unknowns();
+  sys.aggregate_of_row.resize(rows);
+  sys.n_aggregates = 0;
+  if (rows == 0) return;
+  Vec<Dim> lower = x[sys.particle_of[0]], upper = lower;
+  for (Index r = 0; r < rows; ++r) {
+    lower = lower.cwiseMin(x[sys.particle_of[r]]);
+    upper = upper.cwiseMax(x[sys.particle_of[r]]);
+  }
+  std::array<long long, Dim> dims{};
+  long long total = 1;
+  for (int d = 0; d < Dim; ++d)
+    dims[d] = static_cast<long long>((upper[d] - lower[d]) / cell) + 1, total *= dims[d];
+  std::vector<long long> key(rows);
+  parallel_for(rows, [&](Index r) {
+    long long k = 0, stride = 1;
+    for (int d = 0; d < Dim; ++d) {
+      k += stride *
+           std::min(dims[d] - 1, static_cast<long long>((x[sys.particle_of[r]][d] - lower[d]) / cell));
+      stride *= dims[d];
+    }
+    key[r] = k;
+  });
+  if (total <= 16LL * rows + 1024) {
+    std::vector<Index> number(static_cast<std::size_t>(total), -1);
+    for (Index r = 0; r < rows; ++r) {
+      Index& a = number[key[r]];
+      if (a < 0) a = sys.n_aggregates++;
+      sys.aggregate_of_row[r] = a;
+    }
+  } else {  // a sparse coarse grid: number the distinct keys by sorting them
+    std::vector<long long> sorted(key);
+    std::sort(sorted.begin(), sorted.end());
+    sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+    for (Index r = 0; r < rows; ++r)
+      sys.aggregate_of_row[r] =
+          static_cast<Index>(std::lower_bound(sorted.begin(), sorted.end(), key[r]) - sorted.begin());
+    sys.n_aggregates = static_cast<Index>(sorted.size());
+  }
+}
 
 /// Coefficients of the assembled equation.
 struct PressureEquation {
@@ -62,17 +113,18 @@ void assemble_pressure_system(Index n, const Stencil<Dim>& lap, const PressureEq
     count[r] = c;
   });
   exclusive_scan(count, a.row_start);
-  a.column.resize(a.row_start.back());
-  a.value.resize(a.row_start.back());
+  // the matrix is the largest array of a step and is rewritten entirely: never hold two copies of it
+  resize_for_overwrite(a.column, static_cast<std::size_t>(a.row_start.back()));
+  resize_for_overwrite(a.value, static_cast<std::size_t>(a.row_start.back()));
   sys.rhs.resize(rows);
   sys.solution.resize(rows);
-  // pass 2: coefficients, diagonal in its sorted place
+  // pass 2: coefficients; the diagonal first, then the neighbours in the order of the list
   const Real c = eq.laplacian_coefficient;
   parallel_for(rows, [&](Index r) {
     const Index i = sys.particle_of[r];
     const Vec<Dim> xi = lap.x[i];
-    Index at = a.row_start[r];
-    Index diagonal_at = -1;
+    const Index diagonal_at = a.row_start[r];
+    Index at = diagonal_at + 1;
     Real diagonal = eq.compressibility;
     for (Index j : lap.neighbors.of(i)) {
       if (!carries_pressure_j(j)) continue;
@@ -82,12 +134,10 @@ void assemble_pressure_system(Index n, const Stencil<Dim>& lap, const PressureEq
       diagonal += wij;
       const Index col = sys.row_of[j];
       if (col < 0) continue;
-      if (diagonal_at < 0 && col > r) diagonal_at = at++;
       a.column[at] = col;
       a.value[at] = -wij;
       ++at;
     }
-    if (diagonal_at < 0) diagonal_at = at;
     a.column[diagonal_at] = r;
     a.value[diagonal_at] = diagonal;
     sys.rhs[r] = -source[i];

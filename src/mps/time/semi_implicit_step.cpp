@@ -81,6 +81,7 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
       p.n_active(), lap, equation_, source_, p.pressure,
       [&](Index i) { return carries_pressure(kind[i]) && !surface[i]; },
       [&](Index j) { return carries_pressure(kind[j]); }, system_);
+  assign_aggregates<Dim>(lap.x, settings_.solver.coarse_cell * settings_.spacing, system_);
   report.unknowns = system_.n_unknowns();
   t = timer.add(Stage::ppe_assembly, t);
   report.solve = solve_pressure(p);
@@ -159,7 +160,7 @@ void SemiImplicitStep<Dim>::compute_source(const ParticleSet<Dim>& p) {
 
 template <int Dim>
 SolveStats SemiImplicitStep<Dim>::solve_pressure(ParticleSet<Dim>& p) {
-  const SolveStats stats = solver_->solve(system_.matrix, system_.rhs, system_.solution);
+  const SolveStats stats = solver_->solve(system_.matrix, system_.rhs, system_.solution, system_.coarse());
   parallel_for(p.n_active(), [&](Index i) {
     const Index r = system_.row_of[i];
     p.pressure[i] = r >= 0 ? system_.solution[r] : 0;

@@ -30,7 +30,7 @@ struct StepSettings {
   SolverSettings solver;
   FreeSurfaceSettings free_surface;
   CollisionSettings collision;
-  Real neighbor_skin = 0.2;  ///< Verlet skin of the neighbour lists, in units of l0
+  Real neighbor_skin = 0.4;  ///< Verlet skin of the neighbour lists, in units of l0
 };
 
 /// What the run loop may change from one step to the next (the settling phase).

@@ -1,8 +1,10 @@
 // Neighbour search against brute force.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
+#include <vector>
 
 #include "../lattice.hpp"
 #include "mps/neighbors/neighbor_search.hpp"
@@ -36,12 +38,15 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> brute_pairs(const ParticleSet<
 }
 
 template <int Dim>
-std::set<std::pair<std::uint32_t, std::uint32_t>> listed_pairs(const ParticleSet<Dim>& p,
-                                                               const NeighborList& l, Real r) {
+std::set<std::pair<std::uint32_t, std::uint32_t>> listed_pairs(const ParticleSet<Dim>& p, NeighborView l,
+                                                               Real r) {
   std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
   for (Index i = 0; i < p.size(); ++i) {
     const auto row = l.of(i);
-    EXPECT_TRUE(std::is_sorted(row.begin(), row.end()));
+    // each neighbour once
+    std::vector<Index> sorted(row.begin(), row.end());
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_TRUE(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end());
     for (Index j : row)
       if ((p.position[j] - p.position[i]).squaredNorm() < r * r) pairs.insert({p.id[i], p.id[j]});
   }

@@ -1,6 +1,10 @@
 // Pressure system, source terms and free surface.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include <Eigen/SparseCholesky>
 
 #include "../lattice.hpp"
@@ -51,7 +55,18 @@ struct Block {
 TEST(PressureSystem, SymmetricWithPositiveDominantDiagonal) {
   Block b(0.15);
   ASSERT_GT(b.sys.n_unknowns(), 100);
-  const SparseMatrix a = b.sys.matrix.eigen();
+  const CsrMatrix& m = b.sys.matrix;
+  for (Index r = 0; r < m.n; ++r) {
+    // the diagonal first and once, every column once
+    const auto first = m.column.begin() + m.row_start[r], last = m.column.begin() + m.row_start[r + 1];
+    EXPECT_EQ(*first, r);
+    std::vector<Index> columns(first, last);
+    std::sort(columns.begin(), columns.end());
+    EXPECT_TRUE(std::adjacent_find(columns.begin(), columns.end()) == columns.end());
+  }
+  // a sorted copy (Eigen's storage-order conversion sorts) for the algebra
+  const Eigen::SparseMatrix<Real> column_major = m.eigen();
+  const SparseMatrix a = column_major;
   const SparseMatrix at = a.transpose();
   EXPECT_LT((a - at).norm(), 1e-12 * a.norm());
   for (Index r = 0; r < a.rows(); ++r) {
@@ -60,14 +75,8 @@ TEST(PressureSystem, SymmetricWithPositiveDominantDiagonal) {
     EXPECT_GT(diag, 0);
     EXPECT_GE(diag,
               off);  // weakly diagonally dominant: the Dirichlet and dummy-free rows make it strict somewhere
-    // columns sorted, diagonal present once
-    const auto* first = a.innerIndexPtr() + a.outerIndexPtr()[r];
-    const auto* last = a.innerIndexPtr() + a.outerIndexPtr()[r + 1];
-    EXPECT_TRUE(std::is_sorted(first, last));
-    EXPECT_EQ(std::count(first, last, r), 1);
   }
   // positive definite: a Cholesky factorisation exists
-  const Eigen::SparseMatrix<Real> column_major = a;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<Real>> llt(column_major);
   EXPECT_EQ(llt.info(), Eigen::Success);
 }
@@ -93,6 +102,49 @@ TEST(LinearSolver, ConjugateGradientMeetsTheRelativeTolerance) {
   // warm start from the solution: nothing left to do
   const SolveStats again = solver->solve(b.sys.matrix, b.sys.rhs, x);
   EXPECT_LE(again.iterations, 1);
+}
+
+/// Condition number of the SPD matrix a (power iterations on A and on A^-1 through its factorisation).
+template <class Llt>
+Real condition_number(const SparseMatrix& a, const Llt& llt) {
+  Eigen::VectorXd v = Eigen::VectorXd::Ones(a.rows()), w = v;
+  Real largest = 0, smallest_inverse = 0;
+  for (int k = 0; k < 300; ++k) {
+    v = a * v.normalized();
+    largest = v.norm();
+    w = llt.solve(w.normalized());
+    smallest_inverse = w.norm();
+  }
+  return largest * smallest_inverse;
+}
+
+TEST(LinearSolver, EverySolverGivesTheReferencePressureWithinItsTolerance) {
+  Block b(0.15, 40);
+  const Eigen::SparseMatrix<Real> column_major = b.sys.matrix.eigen();  // sorted by the conversion
+  const SparseMatrix a = column_major;
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<Real>> llt(column_major);
+  ASSERT_EQ(llt.info(), Eigen::Success);
+  const Eigen::VectorXd reference = llt.solve(b.sys.rhs);
+  // |x - x_ref| / |x_ref| <= kappa |r| / |b|: the bound a solver meeting the tolerance must satisfy
+  const Real tolerance = 1e-8, kappa = condition_number(a, llt);
+  ASSERT_LT(kappa * tolerance, 1e-4);  // the check below is a sharp one
+  for (SolverMethod method :
+       {SolverMethod::cg_two_level, SolverMethod::cg_jacobi, SolverMethod::eigen_cg_jacobi})
+    for (Real cell : {2.0, 4.0, 8.0}) {
+      if (method != SolverMethod::cg_two_level && cell != 4.0) continue;
+      SolverSettings settings;
+      settings.method = method;
+      settings.tolerance = tolerance;
+      assign_aggregates<2>(b.p.position, cell * l0, b.sys);
+      auto solver = make_linear_solver(settings);
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(b.sys.n_unknowns());
+      const SolveStats stats = solver->solve(b.sys.matrix, b.sys.rhs, x, b.sys.coarse());
+      SCOPED_TRACE(std::string(to_string(method)) + " coarse cell " + std::to_string(cell));
+      EXPECT_TRUE(stats.converged);
+      const Real residual = (b.sys.rhs - a * x).norm() / b.sys.rhs.norm();
+      EXPECT_LE(residual, 1.01 * tolerance);
+      EXPECT_LE((x - reference).norm() / reference.norm(), kappa * residual);
+    }
 }
 
 TEST(SourceTerm, ProposedEqualsOriginalWithGammaFromTheCourantNumber) {

@@ -1,0 +1,45 @@
+#pragma once
+/// The project's preconditioned conjugate gradient: fused, parallel passes over the CSR matrix and the
+/// vectors, with dot products summed over fixed blocks in a fixed order, so that the result does not depend
+/// on the number of threads. The preconditioner is Jacobi, optionally with an additive coarse correction on
+/// aggregates of particles (M^-1 = D^-1 + Z E^-1 Z^T, Z piecewise constant on the aggregates, E = Z^T A Z
+/// factorised by sparse Cholesky): it removes the smooth pressure modes on which Jacobi-CG stalls.
+#include <utility>
+#include <vector>
+
+#include <Eigen/SparseCholesky>
+
+#include "mps/pressure/linear_solver.hpp"
+
+namespace mps {
+
+class ConjugateGradient final : public LinearSolver {
+ public:
+  ConjugateGradient(const SolverSettings& settings, bool two_level)
+      : settings_(settings), two_level_(two_level) {}
+  SolveStats solve(const CsrMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                   const CoarseSpace& coarse = {}) override;
+  std::string_view name() const override {
+    return to_string(two_level_ ? SolverMethod::cg_two_level : SolverMethod::cg_jacobi);
+  }
+
+ private:
+  /// E = Z^T A Z and its factorisation; false when there is no usable coarse space.
+  bool setup_coarse(const CsrMatrix& a, const CoarseSpace& coarse);
+  /// rc = Z^T r (over the aggregates' rows, in row order), then ec = E^-1 rc.
+  void coarse_solve(const Real* r);
+
+  SolverSettings settings_;
+  bool two_level_;
+  std::vector<Real> inverse_diagonal_, r_, p_, q_, partial_;
+  // coarse level
+  const Index* aggregate_ = nullptr;
+  std::vector<Index> aggregate_start_, aggregate_rows_;
+  Eigen::VectorXd rc_, ec_;
+  std::vector<std::vector<std::pair<Index, Real>>> coarse_rows_;  ///< row I of E: (J, E_IJ), J increasing
+  Eigen::SparseMatrix<Real> coarse_matrix_;
+  bool coarse_analysed_ = false;
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<Real>> coarse_factor_;
+};
+
+}  // namespace mps
