@@ -135,6 +135,8 @@ void ppe_assembly(benchmark::State& state) {
   auto& t = tank(state.range(0));
   for (auto _ : state) t.assemble();
   set_counters(state, t);
+  state.counters["stored_per_row"] =
+      static_cast<double>(t.system.matrix.n_stored()) / std::max<Index>(1, t.system.n_unknowns());
   state.counters["nonzeros_per_row"] =
       static_cast<double>(t.system.matrix.n_nonzeros()) / std::max<Index>(1, t.system.n_unknowns());
 }

@@ -29,9 +29,14 @@ class CellList {
       upper = upper.cwiseMax(points[i]);
     }
     if (n == 0) lower_.setZero(), upper.setZero();
-    Index total = 1;
-    for (int d = 0; d < Dim; ++d) {
+    for (int d = 0; d < Dim; ++d)
       dims_[d] = static_cast<int>(std::floor((upper[d] - lower_[d]) / cell_size_)) + 1;
+    // the axis with the fewest cells varies fastest, the longest one slowest: neighbours then sit within a
+    // few short rows of cells, so that index distances between neighbours (the matrix bandwidth) stay small
+    for (int d = 0; d < Dim; ++d) axis_[d] = d;
+    std::stable_sort(axis_.begin(), axis_.end(), [&](int u, int v) { return dims_[u] < dims_[v]; });
+    Index total = 1;
+    for (int d : axis_) {
       stride_[d] = total;
       total *= dims_[d];
     }
@@ -54,7 +59,7 @@ class CellList {
     for (std::size_t k = 0; k < sorted_.size(); ++k) sorted_[k] = static_cast<Index>(k);
   }
 
-  /// Particle indices in cell-major order (x fastest).
+  /// Particle indices in cell-major order (the axis with the fewest cells fastest, see axis_order()).
   std::span<const Index> sorted() const { return sorted_; }
   Real cell_size() const { return cell_size_; }
   Index n_cells() const { return static_cast<Index>(start_.size()) - 1; }
@@ -93,8 +98,8 @@ class CellList {
     });
   }
 
-  /// Calls g(first, last) for each run of cells along x within `reach` cells of the cell of x: the points of
-  /// a run are the contiguous range [first, last) of sorted().
+  /// Calls g(first, last) for each run of cells along the fastest axis within `reach` cells of the cell of x:
+  /// the points of a run are the contiguous range [first, last) of sorted().
   template <class G>
   void for_each_run_near(const Vec<Dim>& x, int reach, G&& g) const {
     const Coord c = coord_of(x);
@@ -104,23 +109,28 @@ class CellList {
     for_each_row(a, b, g);
   }
 
-  /// Calls g(first, last) for each run of cells along x in the block [a, b]: the points of a run are the
-  /// contiguous range [first, last) of sorted().
+  /// Calls g(first, last) for each run of cells along the fastest axis in the block [a, b]: the points of a
+  /// run are the contiguous range [first, last) of sorted().
   template <class G>
   void for_each_row(const Coord& a, const Coord& b, G&& g) const {
+    const int fast = axis_[0];
     Coord c = a;
     while (true) {
-      c[0] = a[0];
+      c[fast] = a[fast];
       const Index row_first = linear(c);
-      g(start_[row_first], start_[row_first + (b[0] - a[0]) + 1]);
+      g(start_[row_first], start_[row_first + (b[fast] - a[fast]) + 1]);
       int d = 1;
       for (; d < Dim; ++d) {
-        if (++c[d] <= b[d]) break;
-        c[d] = a[d];
+        const int axis = axis_[d];
+        if (++c[axis] <= b[axis]) break;
+        c[axis] = a[axis];
       }
       if (d == Dim) return;
     }
   }
+
+  /// The axes from the fastest-varying in the cell order to the slowest.
+  const std::array<int, Dim>& axis_order() const { return axis_; }
 
  private:
   Index linear(const Coord& c) const {
@@ -133,6 +143,7 @@ class CellList {
   Vec<Dim> lower_ = Vec<Dim>::Zero();
   std::array<int, Dim> dims_{};
   std::array<Index, Dim> stride_{};
+  std::array<int, Dim> axis_{};          // axes from the fastest-varying to the slowest
   std::vector<Index> start_;             // first sorted index of each cell, size n_cells + 1
   std::vector<Index> sorted_;            // point indices in cell order
   std::vector<Index> cell_of_particle_;  // linear cell of each point

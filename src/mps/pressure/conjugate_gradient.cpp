@@ -27,32 +27,53 @@ Real deterministic_sum(Index n, std::vector<Real>& partial, F&& f) {
   return total;
 }
 
-/// Row i of A times v, with four independent partial sums (the additions of one sum form a chain whose
-/// latency, not the memory, bounds a single-accumulator loop), added in a fixed order.
-inline Real row_times(const Index* row, const Index* col, const Real* val, const Real* v, Index i) {
-  Real s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-  Index k = row[i];
-  const Index end = row[i + 1];
-  for (; k + 4 <= end; k += 4) {
-    s0 += val[k] * v[col[k]];
-    s1 += val[k + 1] * v[col[k + 1]];
-    s2 += val[k + 2] * v[col[k + 2]];
-    s3 += val[k + 3] * v[col[k + 3]];
+/// q += A v for the symmetric A stored as its upper triangle (CsrMatrix); returns v . A v. A stored entry
+/// u_ij (j > i) adds u_ij v_j to q_i and u_ij v_i to q_j. The rows are cut into blocks of at least the
+/// bandwidth, so that a block adds to its own rows and to those of the next block only: the even blocks run
+/// in parallel, then the odd ones, and every q_j receives its terms in the same order whatever the number of
+/// threads. v . A v = sum_i v_i (d_i v_i + 2 sum_{j>i} u_ij v_j) is summed per block, blocks in order.
+Real symmetric_product(const CsrMatrix& a, const Real* __restrict v, Real* __restrict q,
+                       std::vector<Real>& partial) {
+  const Index n = a.n;
+  const Index* __restrict row = a.row_start.data();
+  const Index* __restrict col = a.column.data();
+  const Real* __restrict val = a.value.data();
+  const Index size = std::max<Index>(a.bandwidth, 256);
+  const Index blocks = (n + size - 1) / size;
+  partial.assign(blocks, 0);
+  for (Index phase = 0; phase < 2; ++phase) {
+#pragma omp parallel for schedule(static)
+    for (Index b = phase; b < blocks; b += 2) {
+      Real s = 0;
+      const Index end = std::min(n, (b + 1) * size);
+      for (Index i = b * size; i < end; ++i) {
+        const Real vi = v[i];
+        const Index first = row[i], last = row[i + 1];
+        const Real diagonal = val[first] * vi;
+        Real g0 = 0, g1 = 0;
+        Index k = first + 1;
+        for (; k + 2 <= last; k += 2) {
+          const Index c0 = col[k], c1 = col[k + 1];
+          const Real u0 = val[k], u1 = val[k + 1];
+          g0 += u0 * v[c0];
+          g1 += u1 * v[c1];
+          q[c0] += u0 * vi;
+          q[c1] += u1 * vi;
+        }
+        for (; k < last; ++k) {
+          g0 += val[k] * v[col[k]];
+          q[col[k]] += val[k] * vi;
+        }
+        const Real g = g0 + g1;
+        q[i] += diagonal + g;
+        s += vi * (diagonal + 2 * g);
+      }
+      partial[b] = s;
+    }
   }
-  for (; k < end; ++k) s0 += val[k] * v[col[k]];
-  return (s0 + s1) + (s2 + s3);
-}
-
-/// Whether the compressed column-major matrix e has exactly the pattern of the sorted rows.
-bool pattern_matches(const Eigen::SparseMatrix<Real>& e,
-                     const std::vector<std::vector<std::pair<Index, Real>>>& rows) {
-  Index at = 0;
-  for (Index big = 0; big < static_cast<Index>(rows.size()); ++big) {
-    if (e.outerIndexPtr()[big] != at) return false;
-    for (const auto& entry : rows[big])
-      if (e.innerIndexPtr()[at++] != entry.first) return false;
-  }
-  return true;
+  Real total = 0;
+  for (Real s : partial) total += s;
+  return total;
 }
 
 }  // namespace
@@ -70,8 +91,9 @@ bool ConjugateGradient::setup_coarse(const CsrMatrix& a, const CoarseSpace& coar
     std::vector<Index> fill(aggregate_start_.begin(), aggregate_start_.end() - 1);
     for (Index i = 0; i < n; ++i) aggregate_rows_[fill[aggregate_[i]]++] = i;
   }
-  // E = Z^T A Z: E_IJ = sum of a_ij over i in I, j in J; each aggregate's row is accumulated by one thread,
-  // which finds an entry through a marker array over the aggregates
+  // E = Z^T A Z from the upper triangle: F_IJ = sum of u_ij (j > i) over i in I, j in J, plus half the
+  // diagonals of I on F_II; then E = F + F^T. Each aggregate's row of F is accumulated by one thread, which
+  // finds an entry through a marker array over the aggregates.
   coarse_rows_.resize(m);
 #pragma omp parallel
   {
@@ -88,7 +110,7 @@ bool ConjugateGradient::setup_coarse(const CsrMatrix& a, const CoarseSpace& coar
             slot[j] = static_cast<Index>(entries.size());
             entries.emplace_back(j, 0);
           }
-          entries[slot[j]].second += a.value[e];
+          entries[slot[j]].second += e == a.row_start[i] ? a.value[e] / 2 : a.value[e];
         }
       }
       for (const auto& entry : entries) slot[entry.first] = -1;
@@ -96,26 +118,28 @@ bool ConjugateGradient::setup_coarse(const CsrMatrix& a, const CoarseSpace& coar
                 [](const auto& u, const auto& v) { return u.first < v.first; });
     }
   }
-  // E is symmetric: row I is column I, written straight into the compressed column-major arrays
+  // G = F^T: column I of G is row I of F, written straight into the compressed arrays
   Index nonzeros = 0;
   for (const auto& entries : coarse_rows_) nonzeros += static_cast<Index>(entries.size());
-  const bool same_pattern = coarse_matrix_.rows() == m && coarse_matrix_.nonZeros() == nonzeros &&
-                            pattern_matches(coarse_matrix_, coarse_rows_);
-  if (!same_pattern) {
-    coarse_matrix_.resize(m, m);
-    coarse_matrix_.resizeNonZeros(nonzeros);
-    Index at = 0;
-    for (Index big = 0; big < m; ++big) {
-      coarse_matrix_.outerIndexPtr()[big] = at;
-      for (const auto& [j, v] : coarse_rows_[big]) coarse_matrix_.innerIndexPtr()[at++] = j;
-    }
-    coarse_matrix_.outerIndexPtr()[m] = at;
-  }
+  Eigen::SparseMatrix<Real> g(m, m);
+  g.resizeNonZeros(nonzeros);
   {
     Index at = 0;
-    for (const auto& entries : coarse_rows_)
-      for (const auto& [j, v] : entries) coarse_matrix_.valuePtr()[at++] = v;
+    for (Index big = 0; big < m; ++big) {
+      g.outerIndexPtr()[big] = at;
+      for (const auto& [j, v] : coarse_rows_[big]) {
+        g.innerIndexPtr()[at] = j;
+        g.valuePtr()[at++] = v;
+      }
+    }
+    g.outerIndexPtr()[m] = at;
   }
+  Eigen::SparseMatrix<Real> e = g + Eigen::SparseMatrix<Real>(g.transpose());
+  const bool same_pattern =
+      coarse_matrix_.rows() == m && coarse_matrix_.nonZeros() == e.nonZeros() &&
+      std::equal(e.outerIndexPtr(), e.outerIndexPtr() + m + 1, coarse_matrix_.outerIndexPtr()) &&
+      std::equal(e.innerIndexPtr(), e.innerIndexPtr() + e.nonZeros(), coarse_matrix_.innerIndexPtr());
+  coarse_matrix_ = std::move(e);
   // the ordering and symbolic analysis are kept while the coarse pattern does not change
   if (!same_pattern || !coarse_analysed_) {
     coarse_factor_.analyzePattern(coarse_matrix_);
@@ -144,7 +168,6 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
   const Index n = a.n;
   if (n == 0) return stats;
   const Index* row = a.row_start.data();
-  const Index* col = a.column.data();
   const Real* val = a.value.data();
   inverse_diagonal_.resize(n);
   r_.resize(n);
@@ -158,9 +181,12 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
   const Real* bs = b.data();
 
   // r = b - A x, the diagonal, |b|^2
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) q[i] = 0;
+  symmetric_product(a, xs, q, partial_);
   const Real b_norm2 = deterministic_sum(n, partial_, [&](Index i) {
     dinv[i] = 1 / val[row[i]];  // the diagonal comes first in each row (CsrMatrix)
-    r[i] = bs[i] - row_times(row, col, val, xs, i);
+    r[i] = bs[i] - q[i];
     p[i] = 0;
     return bs[i] * bs[i];
   });
@@ -182,19 +208,21 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
   const Real* ec = ec_.data();
   Real beta = 0;
   for (Index it = 1; it <= settings_.max_iterations; ++it) {
-    // p = z + beta p; q = A p; p . q
+    // p = z + beta p, q = 0; q = A p; p . q
     if (coarse_level) {
 #pragma omp parallel for schedule(static)
-      for (Index i = 0; i < n; ++i) p[i] = dinv[i] * r[i] + ec[aggregate_[i]] + beta * p[i];
+      for (Index i = 0; i < n; ++i) {
+        p[i] = dinv[i] * r[i] + ec[aggregate_[i]] + beta * p[i];
+        q[i] = 0;
+      }
     } else {
 #pragma omp parallel for schedule(static)
-      for (Index i = 0; i < n; ++i) p[i] = dinv[i] * r[i] + beta * p[i];
+      for (Index i = 0; i < n; ++i) {
+        p[i] = dinv[i] * r[i] + beta * p[i];
+        q[i] = 0;
+      }
     }
-    const Real pq = deterministic_sum(n, partial_, [&](Index i) {
-      const Real s = row_times(row, col, val, p, i);
-      q[i] = s;
-      return p[i] * s;
-    });
+    const Real pq = symmetric_product(a, p, q, partial_);
     const Real alpha = rz / pq;
     // x += alpha p; r -= alpha q; r . D^-1 r and r . r in one pass
     Real rz_new = 0;

@@ -8,8 +8,8 @@ namespace mps {
 
 namespace {
 
-/// Eigen's preconditioned conjugate gradient on the full (Lower|Upper) row-major matrix: its product runs in
-/// parallel with OpenMP.
+/// Eigen's preconditioned conjugate gradient on the stored upper triangle (a self-adjoint view; its product
+/// is serial): the reference the project's solvers are checked against.
 class EigenJacobiCg final : public LinearSolver {
  public:
   explicit EigenJacobiCg(const SolverSettings& s) {
@@ -20,7 +20,7 @@ class EigenJacobiCg final : public LinearSolver {
   SolveStats solve(const CsrMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                    const CoarseSpace&) override {
     if (a.n == 0) return {};
-    const auto view = a.eigen();
+    const auto view = a.upper();
     cg_.compute(view);
     x = cg_.solveWithGuess(b, x);
     SolveStats s;
@@ -33,8 +33,7 @@ class EigenJacobiCg final : public LinearSolver {
   std::string_view name() const override { return to_string(SolverMethod::eigen_cg_jacobi); }
 
  private:
-  Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<Real>>
-      cg_;
+  Eigen::ConjugateGradient<SparseMatrix, Eigen::Upper, Eigen::DiagonalPreconditioner<Real>> cg_;
 };
 
 }  // namespace

@@ -102,29 +102,30 @@ void assemble_pressure_system(Index n, const Stencil<Dim>& lap, const PressureEq
   const Index rows = static_cast<Index>(sys.particle_of.size());
   CsrMatrix& a = sys.matrix;
   a.n = rows;
-  // pass 1: non-zeros per row
-  std::vector<Index> count(rows);
+  // pass 1: stored entries per row (the diagonal and the columns above it), into row_start[r + 1]
+  a.row_start.resize(rows + 1);
+  a.row_start[0] = 0;
   parallel_for(rows, [&](Index r) {
     const Index i = sys.particle_of[r];
     const Vec<Dim> xi = lap.x[i];
     Index c = 1;
     for (Index j : lap.neighbors.of(i))
-      if (sys.row_of[j] >= 0 && lap.w.within((lap.x[j] - xi).squaredNorm())) ++c;
-    count[r] = c;
+      if (sys.row_of[j] > r && lap.w.within((lap.x[j] - xi).squaredNorm())) ++c;
+    a.row_start[r + 1] = c;
   });
-  exclusive_scan(count, a.row_start);
+  for (Index r = 0; r < rows; ++r) a.row_start[r + 1] += a.row_start[r];
   // the matrix is the largest array of a step and is rewritten entirely: never hold two copies of it
   resize_for_overwrite(a.column, static_cast<std::size_t>(a.row_start.back()));
   resize_for_overwrite(a.value, static_cast<std::size_t>(a.row_start.back()));
   sys.rhs.resize(rows);
   sys.solution.resize(rows);
-  // pass 2: coefficients; the diagonal first, then the neighbours in the order of the list
+  // pass 2: coefficients; the diagonal (all pressure-carrying neighbours) first, then the columns above it
   const Real c = eq.laplacian_coefficient;
-  parallel_for(rows, [&](Index r) {
+  a.bandwidth = parallel_max<Index>(rows, Index(0), [&](Index r) {
     const Index i = sys.particle_of[r];
     const Vec<Dim> xi = lap.x[i];
     const Index diagonal_at = a.row_start[r];
-    Index at = diagonal_at + 1;
+    Index at = diagonal_at + 1, band = 0;
     Real diagonal = eq.compressibility;
     for (Index j : lap.neighbors.of(i)) {
       if (!carries_pressure_j(j)) continue;
@@ -133,15 +134,17 @@ void assemble_pressure_system(Index n, const Stencil<Dim>& lap, const PressureEq
       const Real wij = c * lap.w(std::sqrt(r2));
       diagonal += wij;
       const Index col = sys.row_of[j];
-      if (col < 0) continue;
+      if (col <= r) continue;
       a.column[at] = col;
       a.value[at] = -wij;
+      band = std::max(band, col - r);
       ++at;
     }
     a.column[diagonal_at] = r;
     a.value[diagonal_at] = diagonal;
     sys.rhs[r] = -source[i];
     sys.solution[r] = guess[i];
+    return band;
   });
 }
 

@@ -110,10 +110,23 @@ TEST(NeighborSearch, ReorderingPutsParticlesInCellOrderAndKeepsIds) {
   EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](bool b) { return b; }));
   // cell order: consecutive particles are in non-decreasing cell rows
   const Real h = search.cells().cell_size();
+  const auto [fast, slow] = search.cells().axis_order();
   for (Index i = 1; i < p.size(); ++i) {
     const auto a = search.cells().coord_of(p.position[i - 1]), b = search.cells().coord_of(p.position[i]);
-    EXPECT_TRUE(a[1] < b[1] || (a[1] == b[1] && a[0] <= b[0])) << i << " " << h;
+    EXPECT_TRUE(a[slow] < b[slow] || (a[slow] == b[slow] && a[fast] <= b[fast])) << i << " " << h;
   }
+}
+
+TEST(NeighborSearch, TheLongestAxisVariesSlowest) {
+  // a long, shallow strip: the cell order runs up the short columns and along the strip
+  ParticleSet<2> p;
+  for (int i = 0; i < 400; ++i)
+    for (int k = 0; k < 10; ++k) p.add({0.01 * i, 0.01 * k}, ParticleKind::fluid);
+  NeighborSearch<2> search({0.021, 0.04}, {});
+  search.update(p, true, true);
+  EXPECT_EQ(search.cells().axis_order()[0], 1);
+  for (Index i = 1; i < p.size(); ++i) EXPECT_GE(p.position[i][0], p.position[i - 1][0] - 0.02);
+  EXPECT_EQ(listed_pairs(p, search.list(0.04), 0.04), brute_pairs(p, 0.04));
 }
 
 TEST(ParticleSet, RetiredParticlesMoveBehindTheActiveOnes) {

@@ -52,23 +52,42 @@ struct Block {
   }
 };
 
-TEST(PressureSystem, SymmetricWithPositiveDominantDiagonal) {
+TEST(PressureSystem, UpperTriangleMatchesBruteForceAndIsPositiveDefinite) {
   Block b(0.15);
   ASSERT_GT(b.sys.n_unknowns(), 100);
   const CsrMatrix& m = b.sys.matrix;
   for (Index r = 0; r < m.n; ++r) {
-    // the diagonal first and once, every column once
+    // the diagonal first and once, then columns above it, each once
     const auto first = m.column.begin() + m.row_start[r], last = m.column.begin() + m.row_start[r + 1];
     EXPECT_EQ(*first, r);
-    std::vector<Index> columns(first, last);
+    std::vector<Index> columns(first + 1, last);
     std::sort(columns.begin(), columns.end());
     EXPECT_TRUE(std::adjacent_find(columns.begin(), columns.end()) == columns.end());
+    if (!columns.empty()) {
+      EXPECT_GT(columns.front(), r);
+      EXPECT_LE(columns.back() - r, m.bandwidth);
+    }
   }
-  // a sorted copy (Eigen's storage-order conversion sorts) for the algebra
-  const Eigen::SparseMatrix<Real> column_major = m.eigen();
+  // every entry against the pairs found by brute force: a_ij = -c w(r_ij) between unknowns; the diagonal
+  // sums c w over all pressure-carrying neighbours plus the compressibility term
+  const Real re = 4.0 * l0, c = 4.0 / (lattice_reference<2>(re, l0).lambda * lattice_reference<2>(re, l0).n0);
+  const Real compressibility = 1e-8 * 1000 / 1e-6;
+  const Eigen::SparseMatrix<Real> column_major = m.full();
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(m.n, m.n);
+  for (Index i = 0; i < b.p.size(); ++i) {
+    const Index ri = b.sys.row_of[i];
+    if (ri < 0) continue;
+    expected(ri, ri) += compressibility;
+    for (Index j = 0; j < b.p.size(); ++j) {
+      const Real d = (b.p.position[j] - b.p.position[i]).norm();
+      if (j == i || !carries_pressure(b.p.kind[j]) || d >= re) continue;
+      const Real w = c * (re / d - 1);
+      expected(ri, ri) += w;
+      if (b.sys.row_of[j] >= 0) expected(ri, b.sys.row_of[j]) = -w;
+    }
+  }
+  EXPECT_LT((Eigen::MatrixXd(column_major) - expected).norm(), 1e-12 * expected.norm());
   const SparseMatrix a = column_major;
-  const SparseMatrix at = a.transpose();
-  EXPECT_LT((a - at).norm(), 1e-12 * a.norm());
   for (Index r = 0; r < a.rows(); ++r) {
     Real off = 0, diag = 0;
     for (SparseMatrix::InnerIterator it(a, r); it; ++it) (it.col() == r ? diag : off) += std::abs(it.value());
@@ -97,7 +116,7 @@ TEST(LinearSolver, ConjugateGradientMeetsTheRelativeTolerance) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(b.sys.n_unknowns());
   const SolveStats stats = solver->solve(b.sys.matrix, b.sys.rhs, x);
   EXPECT_TRUE(stats.converged);
-  const Eigen::VectorXd r = b.sys.rhs - b.sys.matrix.eigen() * x;
+  const Eigen::VectorXd r = b.sys.rhs - b.sys.matrix.full() * x;
   EXPECT_LT(r.norm(), 2e-10 * b.sys.rhs.norm());
   // warm start from the solution: nothing left to do
   const SolveStats again = solver->solve(b.sys.matrix, b.sys.rhs, x);
@@ -120,7 +139,7 @@ Real condition_number(const SparseMatrix& a, const Llt& llt) {
 
 TEST(LinearSolver, EverySolverGivesTheReferencePressureWithinItsTolerance) {
   Block b(0.15, 40);
-  const Eigen::SparseMatrix<Real> column_major = b.sys.matrix.eigen();  // sorted by the conversion
+  const Eigen::SparseMatrix<Real> column_major = b.sys.matrix.full();
   const SparseMatrix a = column_major;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<Real>> llt(column_major);
   ASSERT_EQ(llt.info(), Eigen::Success);
