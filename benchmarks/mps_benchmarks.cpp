@@ -9,6 +9,7 @@
 
 #include "mps/cases/geometry.hpp"
 #include "mps/operators/reference_values.hpp"
+#include "mps/pressure/conjugate_gradient.hpp"
 #include "mps/pressure/free_surface.hpp"
 #include "mps/pressure/linear_solver.hpp"
 #include "mps/pressure/pressure_system.hpp"
@@ -157,6 +158,35 @@ void ppe_solve(benchmark::State& state) {
   state.SetLabel(std::string(solver->name()));
 }
 
+/// The product q += A p of one CG iteration alone, with the bytes it must read and write (matrix: 12 bytes
+/// per stored entry, plus row starts, p and q) as a rate, to set against memory_bandwidth.
+void ppe_product(benchmark::State& state) {
+  auto& t = tank(state.range(0));
+  const CsrMatrix& a = t.system.matrix;
+  std::vector<Real> p(a.n, 1.0), q(a.n, 0.0), partial;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(symmetric_product(a, p.data(), q.data(), partial));
+    benchmark::ClobberMemory();
+  }
+  const double bytes = 12.0 * a.n_stored() + (4.0 + 8.0 + 16.0) * a.n;
+  state.SetBytesProcessed(static_cast<int64_t>(bytes * static_cast<double>(state.iterations())));
+  state.counters["stored_per_row"] = static_cast<double>(a.n_stored()) / std::max<Index>(1, a.n);
+  set_counters(state, t);
+}
+
+/// Memory bandwidth of the machine as the solver sees it: a = b + s c over three arrays of `range(0)` kB in
+/// all, 32 bytes moved per element (two reads, one write and its write-allocate read), in parallel.
+void memory_bandwidth(benchmark::State& state) {
+  const std::size_t n = static_cast<std::size_t>(state.range(0)) * 1024 / 24;
+  std::vector<Real> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  for (auto _ : state) {
+    parallel_for(static_cast<Index>(n), [&](Index i) { a[i] = b[i] + 0.5 * c[i]; });
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(
+      static_cast<int64_t>(32.0 * static_cast<double>(n) * static_cast<double>(state.iterations())));
+}
+
 BENCHMARK(neighbor_search)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(number_density)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(viscosity_laplacian)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
@@ -167,6 +197,14 @@ BENCHMARK(ppe_solve)
                    {static_cast<long>(SolverMethod::cg_two_level), static_cast<long>(SolverMethod::cg_jacobi),
                     static_cast<long>(SolverMethod::eigen_cg_jacobi)}})
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(ppe_product)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(memory_bandwidth)
+    ->Arg(1000)
+    ->Arg(4000)
+    ->Arg(16000)
+    ->Arg(64000)
+    ->Arg(256000)
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace mps

@@ -430,6 +430,7 @@ void read_pressure(TableReader& r, Case& c) {
                                                {"cg-jacobi", SolverMethod::cg_jacobi},
                                                {"eigen-cg-jacobi", SolverMethod::eigen_cg_jacobi}});
   step.solver.coarse_cell = r.number("coarse_cell", 4.0, at_least(2.0));
+  step.solver.coarse_reuse = static_cast<Index>(r.integer("coarse_reuse", 10, between(1, 1000)));
   step.solver.tolerance = r.number("tolerance", 1e-8, Range{0, 1, true, true});
   step.solver.max_iterations = static_cast<Index>(r.integer("max_iterations", 4000, between(1, 1e7)));
 }

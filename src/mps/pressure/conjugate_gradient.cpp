@@ -27,26 +27,39 @@ Real deterministic_sum(Index n, std::vector<Real>& partial, F&& f) {
   return total;
 }
 
-/// q += A v for the symmetric A stored as its upper triangle (CsrMatrix); returns v . A v. A stored entry
-/// u_ij (j > i) adds u_ij v_j to q_i and u_ij v_i to q_j. The rows are cut into blocks of at least the
-/// bandwidth, so that a block adds to its own rows and to those of the next block only: the even blocks run
-/// in parallel, then the odd ones, and every q_j receives its terms in the same order whatever the number of
-/// threads. v . A v = sum_i v_i (d_i v_i + 2 sum_{j>i} u_ij v_j) is summed per block, blocks in order.
-Real symmetric_product(const CsrMatrix& a, const Real* __restrict v, Real* __restrict q,
-                       std::vector<Real>& partial) {
+}  // namespace
+
+namespace {
+
+/// The cut of the rows into the blocks of the symmetric product: blocks of at least the bandwidth, as many as
+/// possible up to 64 and a multiple of 8 where the bandwidth allows it, so that each phase splits evenly over
+/// 1, 2, 4 or 8 threads. The cut depends on the matrix only, never on the number of threads.
+struct ProductBlocks {
+  Index count = 1, size = 0;
+  explicit ProductBlocks(const CsrMatrix& a) {
+    count = std::min<Index>(64, a.n / std::max<Index>(a.bandwidth, 64));
+    if (count >= 8) count -= count % 8;
+    count = std::max<Index>(count, 1);
+    size = (a.n + count - 1) / count;
+  }
+};
+
+/// The product inside a parallel region (orphaned work-sharing loops; every thread of the region must call
+/// it). Writes v . A v of block b to partial[b]; q must be zero or hold terms to add to.
+void symmetric_product_in_region(const CsrMatrix& a, const ProductBlocks& blocks, const Real* v_in,
+                                 Real* q_out, Real* partial) {
+  const Real* __restrict v = v_in;
+  Real* __restrict q = q_out;
   const Index n = a.n;
   const Index* __restrict row = a.row_start.data();
   const Index* __restrict col = a.column.data();
   const Real* __restrict val = a.value.data();
-  const Index size = std::max<Index>(a.bandwidth, 256);
-  const Index blocks = (n + size - 1) / size;
-  partial.assign(blocks, 0);
   for (Index phase = 0; phase < 2; ++phase) {
-#pragma omp parallel for schedule(static)
-    for (Index b = phase; b < blocks; b += 2) {
+#pragma omp for schedule(static)
+    for (Index b = phase; b < blocks.count; b += 2) {
       Real s = 0;
-      const Index end = std::min(n, (b + 1) * size);
-      for (Index i = b * size; i < end; ++i) {
+      const Index end = std::min(n, (b + 1) * blocks.size);
+      for (Index i = b * blocks.size; i < end; ++i) {
         const Real vi = v[i];
         const Index first = row[i], last = row[i + 1];
         const Real diagonal = val[first] * vi;
@@ -71,12 +84,28 @@ Real symmetric_product(const CsrMatrix& a, const Real* __restrict v, Real* __res
       partial[b] = s;
     }
   }
+}
+
+Real sum_in_order(const Real* partial, Index count, Index stride = 1) {
   Real total = 0;
-  for (Real s : partial) total += s;
+  for (Index k = 0; k < count; ++k) total += partial[k * stride];
   return total;
 }
 
 }  // namespace
+
+/// q += A v for the symmetric A stored as its upper triangle (CsrMatrix); returns v . A v. A stored entry
+/// u_ij (j > i) adds u_ij v_j to q_i and u_ij v_i to q_j. The rows are cut into blocks of at least the
+/// bandwidth, so that a block adds to its own rows and to those of the next block only: the even blocks run
+/// in parallel, then the odd ones, and every q_j receives its terms in the same order whatever the number of
+/// threads. v . A v = sum_i v_i (d_i v_i + 2 sum_{j>i} u_ij v_j) is summed per block, blocks in order.
+Real symmetric_product(const CsrMatrix& a, const Real* v, Real* q, std::vector<Real>& partial) {
+  const ProductBlocks blocks(a);
+  partial.assign(blocks.count, 0);
+#pragma omp parallel
+  symmetric_product_in_region(a, blocks, v, q, partial.data());
+  return sum_in_order(partial.data(), blocks.count);
+}
 
 bool ConjugateGradient::setup_coarse(const CsrMatrix& a, const CoarseSpace& coarse) {
   const Index n = a.n, m = coarse.n_aggregates;
@@ -91,6 +120,15 @@ bool ConjugateGradient::setup_coarse(const CsrMatrix& a, const CoarseSpace& coar
     std::vector<Index> fill(aggregate_start_.begin(), aggregate_start_.end() - 1);
     for (Index i = 0; i < n; ++i) aggregate_rows_[fill[aggregate_[i]]++] = i;
   }
+  // the factorisation of an earlier solve serves while the aggregates are the same cells: E changes with the
+  // particles' small moves only, and any symmetric positive definite E keeps the preconditioner so
+  if (coarse_analysed_ && coarse.signature != 0 && coarse.signature == coarse_signature_ &&
+      coarse_matrix_.rows() == m && coarse_age_ < settings_.coarse_reuse) {
+    ++coarse_age_;
+    return true;
+  }
+  coarse_signature_ = coarse.signature;
+  coarse_age_ = 1;
   // E = Z^T A Z from the upper triangle: F_IJ = sum of u_ij (j > i) over i in I, j in J, plus half the
   // diagonals of I on F_II; then E = F + F^T. Each aggregate's row of F is accumulated by one thread, which
   // finds an entry through a marker array over the aggregates.
@@ -148,7 +186,9 @@ bool ConjugateGradient::setup_coarse(const CsrMatrix& a, const CoarseSpace& coar
   coarse_factor_.factorize(coarse_matrix_);
   rc_.resize(m);
   ec_.resize(m);
-  return coarse_factor_.info() == Eigen::Success;
+  const bool factorised = coarse_factor_.info() == Eigen::Success;
+  if (!factorised) coarse_signature_ = 0;  // never reuse a failed factorisation
+  return factorised;
 }
 
 void ConjugateGradient::coarse_solve(const Real* r) {
@@ -198,40 +238,49 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
     return stats;
   }
   const bool coarse_level = setup_coarse(a, coarse);
+  const Index m = coarse_level ? static_cast<Index>(rc_.size()) : 0;
   // z = M^-1 r = D^-1 r (+ Z E^-1 Z^T r); r . z = sum r^2 / d (+ rc . ec)
-  auto apply_coarse = [&]() -> Real {
-    if (!coarse_level) return 0;
+  Real rz = deterministic_sum(n, partial_, [&](Index i) { return r[i] * r[i] * dinv[i]; });
+  if (coarse_level) {
     coarse_solve(r);
-    return rc_.dot(ec_);
-  };
-  Real rz = deterministic_sum(n, partial_, [&](Index i) { return r[i] * r[i] * dinv[i]; }) + apply_coarse();
-  const Real* ec = ec_.data();
-  Real beta = 0;
-  for (Index it = 1; it <= settings_.max_iterations; ++it) {
-    // p = z + beta p, q = 0; q = A p; p . q
-    if (coarse_level) {
-#pragma omp parallel for schedule(static)
-      for (Index i = 0; i < n; ++i) {
-        p[i] = dinv[i] * r[i] + ec[aggregate_[i]] + beta * p[i];
-        q[i] = 0;
+    rz += rc_.dot(ec_);
+  }
+  // The iterations run in one parallel region: its threads share the work of every pass and each adds up the
+  // same block sums in the same order, so that all take the same decisions; the coarse solve is done by one.
+  const ProductBlocks blocks(a);
+  const Index update_blocks = (n + block - 1) / block;
+  product_partial_.assign(blocks.count, 0);
+  update_partial_.assign(2 * update_blocks, 0);
+  Real* pq_partial = product_partial_.data();
+  Real* rr_partial = update_partial_.data();
+  Real* rc = rc_.data();
+  Real coarse_dot = 0;
+  Index iterations = 0;
+  bool converged = false;
+#pragma omp parallel
+  {
+    Real beta = 0, rz_local = rz, rr_local = rr;
+    for (Index it = 1; it <= settings_.max_iterations; ++it) {
+      // p = z + beta p, q = 0; then q = A p and p . q
+      if (coarse_level) {
+        const Real* ec = ec_.data();
+#pragma omp for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+          p[i] = dinv[i] * r[i] + ec[aggregate_[i]] + beta * p[i];
+          q[i] = 0;
+        }
+      } else {
+#pragma omp for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+          p[i] = dinv[i] * r[i] + beta * p[i];
+          q[i] = 0;
+        }
       }
-    } else {
-#pragma omp parallel for schedule(static)
-      for (Index i = 0; i < n; ++i) {
-        p[i] = dinv[i] * r[i] + beta * p[i];
-        q[i] = 0;
-      }
-    }
-    const Real pq = symmetric_product(a, p, q, partial_);
-    const Real alpha = rz / pq;
-    // x += alpha p; r -= alpha q; r . D^-1 r and r . r in one pass
-    Real rz_new = 0;
-    rr = 0;
-    {
-      const Index blocks = (n + block - 1) / block;
-      partial_.assign(2 * blocks, 0);
-#pragma omp parallel for schedule(static)
-      for (Index kb = 0; kb < blocks; ++kb) {
+      symmetric_product_in_region(a, blocks, p, q, pq_partial);
+      const Real alpha = rz_local / sum_in_order(pq_partial, blocks.count);
+      // x += alpha p; r -= alpha q; r . D^-1 r and r . r in one pass
+#pragma omp for schedule(static)
+      for (Index kb = 0; kb < update_blocks; ++kb) {
         Real s_rz = 0, s_rr = 0;
         const Index end = std::min(n, (kb + 1) * block);
         for (Index i = kb * block; i < end; ++i) {
@@ -240,19 +289,42 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
           s_rz += r[i] * r[i] * dinv[i];
           s_rr += r[i] * r[i];
         }
-        partial_[2 * kb] = s_rz;
-        partial_[2 * kb + 1] = s_rr;
+        rr_partial[2 * kb] = s_rz;
+        rr_partial[2 * kb + 1] = s_rr;
       }
-      for (Index kb = 0; kb < blocks; ++kb) rz_new += partial_[2 * kb], rr += partial_[2 * kb + 1];
+      Real rz_new = sum_in_order(rr_partial, update_blocks, 2);
+      rr_local = sum_in_order(rr_partial + 1, update_blocks, 2);
+      if (rr_local <= threshold2 || it == settings_.max_iterations) {
+#pragma omp single
+        {
+          iterations = it;
+          converged = rr_local <= threshold2;
+          rr = rr_local;
+        }
+        break;
+      }
+      if (coarse_level) {
+#pragma omp for schedule(static)
+        for (Index big = 0; big < m; ++big) {
+          Real sum = 0;
+          for (Index k = aggregate_start_[big]; k < aggregate_start_[big + 1]; ++k)
+            sum += r[aggregate_rows_[k]];
+          rc[big] = sum;
+        }
+#pragma omp single
+        {
+          ec_ = coarse_factor_.solve(rc_);
+          coarse_dot = rc_.dot(ec_);
+        }
+        rz_new += coarse_dot;
+      }
+      beta = rz_new / rz_local;
+      rz_local = rz_new;
     }
-    stats.iterations = it;
-    if (rr <= threshold2) break;
-    rz_new += apply_coarse();
-    beta = rz_new / rz;
-    rz = rz_new;
   }
+  stats.iterations = iterations;
   stats.relative_residual = std::sqrt(rr / b_norm2);
-  stats.converged = rr <= threshold2;
+  stats.converged = converged;
   return stats;
 }
 

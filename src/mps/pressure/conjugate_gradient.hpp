@@ -4,6 +4,7 @@
 /// on the number of threads. The preconditioner is Jacobi, optionally with an additive coarse correction on
 /// aggregates of particles (M^-1 = D^-1 + Z E^-1 Z^T, Z piecewise constant on the aggregates, E = Z^T A Z
 /// factorised by sparse Cholesky): it removes the smooth pressure modes on which Jacobi-CG stalls.
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -12,6 +13,10 @@
 #include "mps/pressure/linear_solver.hpp"
 
 namespace mps {
+
+/// q += A v for the symmetric A of `a` (upper triangle stored); returns v . A v. Deterministic: the same bits
+/// whatever the number of threads. `partial` is scratch.
+Real symmetric_product(const CsrMatrix& a, const Real* v, Real* q, std::vector<Real>& partial);
 
 class ConjugateGradient final : public LinearSolver {
  public:
@@ -31,7 +36,7 @@ class ConjugateGradient final : public LinearSolver {
 
   SolverSettings settings_;
   bool two_level_;
-  std::vector<Real> inverse_diagonal_, r_, p_, q_, partial_;
+  std::vector<Real> inverse_diagonal_, r_, p_, q_, partial_, product_partial_, update_partial_;
   // coarse level
   const Index* aggregate_ = nullptr;
   std::vector<Index> aggregate_start_, aggregate_rows_;
@@ -39,6 +44,8 @@ class ConjugateGradient final : public LinearSolver {
   std::vector<std::vector<std::pair<Index, Real>>> coarse_rows_;  ///< row I of E: (J, E_IJ), J increasing
   Eigen::SparseMatrix<Real> coarse_matrix_;
   bool coarse_analysed_ = false;
+  std::uint64_t coarse_signature_ = 0;  ///< of the aggregates coarse_factor_ was computed for
+  Index coarse_age_ = 0;                ///< solves it has served
   Eigen::SimplicialLLT<Eigen::SparseMatrix<Real>> coarse_factor_;
 };
 

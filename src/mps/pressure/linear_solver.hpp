@@ -1,5 +1,6 @@
 #pragma once
 /// Linear solvers for the pressure system, behind one small interface.
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
@@ -20,8 +21,9 @@ enum class SolverMethod {
 
 struct SolverSettings {
   SolverMethod method = SolverMethod::cg_two_level;
-  Real coarse_cell = 4;         ///< side of the aggregates of the two-level preconditioner, in units of l0
-  Real tolerance = 1e-8;        ///< relative residual |b - A x| / |b| at which a solve stops
+  Real coarse_cell = 4;     ///< side of the aggregates of the two-level preconditioner, in units of l0
+  Index coarse_reuse = 10;  ///< solves one coarse factorisation may serve while the aggregates do not change
+  Real tolerance = 1e-8;    ///< relative residual |b - A x| / |b| at which a solve stops
   Index max_iterations = 4000;  ///< a solve that reaches it without converging stops the run
 };
 
@@ -36,6 +38,9 @@ struct SolveStats {
 struct CoarseSpace {
   std::span<const Index> aggregate_of_row;
   Index n_aggregates = 0;
+  /// Names the set of aggregates (their cells), not the rows in them: equal signatures mean the same coarse
+  /// unknowns in the same order, so a solver may keep the coarse factorisation of an earlier solve.
+  std::uint64_t signature = 0;
 };
 
 /// Solves A x = b for a symmetric positive definite A.

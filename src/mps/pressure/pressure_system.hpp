@@ -4,6 +4,8 @@
 /// there).
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -26,54 +28,71 @@ struct PressureSystem {
   std::vector<Index> particle_of;       ///< row -> particle
   std::vector<Index> aggregate_of_row;  ///< coarse aggregate of each row (two-level preconditioner)
   Index n_aggregates = 0;
+  std::uint64_t aggregate_signature = 0;  ///< names the set of aggregate cells (CoarseSpace::signature)
 
   Index n_unknowns() const { return matrix.n; }
-  CoarseSpace coarse() const { return {aggregate_of_row, n_aggregates}; }
+  CoarseSpace coarse() const { return {aggregate_of_row, n_aggregates, aggregate_signature}; }
 };
 
 /// Groups the rows into aggregates: the rows whose particles lie in the same square (cubic) cell of side
-/// `cell` [m], numbered in the order of their first row.
+/// `cell` [m], numbered in the lexicographic order of the cells (the last axis slowest), so that the same set
+/// of cells gets the same numbering from one step to the next whatever the particle order; the signature
+/// hashes that set.
 template <int Dim>
 void assign_aggregates(std::span<const Vec<Dim>> x, Real cell, PressureSystem& sys) {
   const Index rows = sys.n_unknowns();
   sys.aggregate_of_row.resize(rows);
   sys.n_aggregates = 0;
+  sys.aggregate_signature = 0;
   if (rows == 0) return;
-  Vec<Dim> lower = x[sys.particle_of[0]], upper = lower;
-  for (Index r = 0; r < rows; ++r) {
-    lower = lower.cwiseMin(x[sys.particle_of[r]]);
-    upper = upper.cwiseMax(x[sys.particle_of[r]]);
+  using Cell = std::array<long long, Dim>;
+  auto cell_of = [&](Index r) {
+    Cell c;
+    for (int d = 0; d < Dim; ++d) c[d] = static_cast<long long>(std::floor(x[sys.particle_of[r]][d] / cell));
+    return c;
+  };
+  Cell lower = cell_of(0), upper = lower;
+  for (Index r = 1; r < rows; ++r) {
+    const Cell c = cell_of(r);
+    for (int d = 0; d < Dim; ++d) lower[d] = std::min(lower[d], c[d]), upper[d] = std::max(upper[d], c[d]);
   }
-  std::array<long long, Dim> dims{};
+  std::array<long long, Dim> stride{};
   long long total = 1;
-  for (int d = 0; d < Dim; ++d)
-    dims[d] = static_cast<long long>((upper[d] - lower[d]) / cell) + 1, total *= dims[d];
-  std::vector<long long> key(rows);
-  parallel_for(rows, [&](Index r) {
-    long long k = 0, stride = 1;
-    for (int d = 0; d < Dim; ++d) {
-      k += stride *
-           std::min(dims[d] - 1, static_cast<long long>((x[sys.particle_of[r]][d] - lower[d]) / cell));
-      stride *= dims[d];
-    }
-    key[r] = k;
-  });
+  for (int d = 0; d < Dim; ++d) stride[d] = total, total *= upper[d] - lower[d] + 1;
+  auto key_of = [&](const Cell& c) {
+    long long k = 0;
+    for (int d = 0; d < Dim; ++d) k += stride[d] * (c[d] - lower[d]);
+    return k;
+  };
+  std::vector<long long> used;  // keys of the occupied cells, increasing
   if (total <= 16LL * rows + 1024) {
     std::vector<Index> number(static_cast<std::size_t>(total), -1);
-    for (Index r = 0; r < rows; ++r) {
-      Index& a = number[key[r]];
-      if (a < 0) a = sys.n_aggregates++;
-      sys.aggregate_of_row[r] = a;
-    }
+    for (Index r = 0; r < rows; ++r) number[key_of(cell_of(r))] = 0;
+    for (long long k = 0; k < total; ++k)
+      if (number[k] == 0) {
+        number[k] = sys.n_aggregates++;
+        used.push_back(k);
+      }
+    for (Index r = 0; r < rows; ++r) sys.aggregate_of_row[r] = number[key_of(cell_of(r))];
   } else {  // a sparse coarse grid: number the distinct keys by sorting them
-    std::vector<long long> sorted(key);
-    std::sort(sorted.begin(), sorted.end());
-    sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+    used.resize(rows);
+    for (Index r = 0; r < rows; ++r) used[r] = key_of(cell_of(r));
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
     for (Index r = 0; r < rows; ++r)
       sys.aggregate_of_row[r] =
-          static_cast<Index>(std::lower_bound(sorted.begin(), sorted.end(), key[r]) - sorted.begin());
-    sys.n_aggregates = static_cast<Index>(sorted.size());
+          static_cast<Index>(std::lower_bound(used.begin(), used.end(), key_of(cell_of(r))) - used.begin());
+    sys.n_aggregates = static_cast<Index>(used.size());
   }
+  // FNV-1a over the absolute cell coordinates of the aggregates, in their order
+  std::uint64_t h = 1469598103934665603ULL;
+  auto mix = [&](long long v) {
+    for (int b = 0; b < 8; ++b)
+      h = (h ^ ((static_cast<std::uint64_t>(v) >> (8 * b)) & 0xff)) * 1099511628211ULL;
+  };
+  for (long long k : used)
+    for (int d = Dim - 1; d >= 0; --d) mix(lower[d] + (k / stride[d]) % (upper[d] - lower[d] + 1));
+  sys.aggregate_signature = h;
 }
 
 /// Coefficients of the assembled equation.
