@@ -151,6 +151,37 @@ class CommandLine(unittest.TestCase):
         for name in outs[0]:
             self.assertEqual(outs[0][name].tolist(), outs[1][name].tolist(), name)
 
+    def test_solvers_agree_to_their_tolerance(self):
+        # The three solvers stop at the same relative residual (1e-8); the pressure they return can differ by
+        # up to the condition number times that (about 1e3 x 1e-8 for these systems), so 50 steps of the dam
+        # break must give sensor series that agree to 1e-5 of each series' scale (seen: 7e-9).
+        # the dam break with two pressure probes inside the collapsing column, where the pressure is large
+        case = os.path.join(self.tmp, "probes.toml")
+        with open(DAM) as f, open(case, "w") as g:
+            g.write(f.read())
+            for name, y in (("p_column_bottom", 0.016), ("p_column_middle", 0.1)):
+                g.write(f'\n[[sensor]]\nname = "{name}"\ntype = "pressure"\nposition = [0.07, {y}]\n'
+                        'radius = 0.0073\n')
+        outs = {}
+        for solver in ("cg-two-level", "cg-jacobi", "eigen-cg-jacobi"):
+            out = os.path.join(self.tmp, solver)
+            r = mps("run", case, "--out", out, "--quiet", "--set", "time.end=0.015", "--set",
+                    "output.snapshots=false", "--set", f'pressure.solver="{solver}"')
+            self.assertEqual(r.returncode, 0, r.stderr)
+            outs[solver] = mps_results.read_sensors(out)
+        reference = outs["eigen-cg-jacobi"]
+        for solver in ("cg-two-level", "cg-jacobi"):
+            for name in reference:
+                if name == "t":
+                    continue
+                scale = max(1e-12, float(abs(reference[name]).max()))
+                worst = float(abs(outs[solver][name] - reference[name]).max())
+                self.assertLess(worst, 1e-5 * scale, f"{solver} {name}: {worst} against a scale of {scale}")
+        # the probes do read the solved pressure, and the solvers did not return identical bits: the check bites
+        self.assertGreater(float(reference["p_column_bottom"].max()), 1000.0)
+        self.assertTrue(any(float(abs(outs[s]["p_column_bottom"] - reference["p_column_bottom"]).max()) > 0
+                            for s in ("cg-two-level", "cg-jacobi")))
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)
