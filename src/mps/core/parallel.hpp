@@ -46,14 +46,6 @@ T parallel_max(Index n, T init, F&& f) {
   return best;
 }
 
-/// Exclusive prefix sum of `counts` into `offsets` (size counts.size() + 1); returns the total.
-inline Index exclusive_scan(const std::vector<Index>& counts, std::vector<Index>& offsets) {
-  offsets.resize(counts.size() + 1);
-  offsets[0] = 0;
-  for (std::size_t i = 0; i < counts.size(); ++i) offsets[i + 1] = offsets[i] + counts[i];
-  return offsets.back();
-}
-
 }  // namespace mps
 
 namespace mps {

@@ -86,18 +86,6 @@ class CellList {
     });
   }
 
-  /// Calls f(j) for every point in the cells within `reach` cells of the cell of x in every direction.
-  template <class F>
-  void for_each_near(const Vec<Dim>& x, int reach, F&& f) const {
-    const Coord c = coord_of(x);
-    Coord a, b;
-    for (int d = 0; d < Dim; ++d)
-      a[d] = std::max(0, c[d] - reach), b[d] = std::min(dims_[d] - 1, c[d] + reach);
-    for_each_row(a, b, [&](Index first, Index last) {
-      for (Index k = first; k < last; ++k) f(sorted_[k]);
-    });
-  }
-
   /// Calls g(first, last) for each run of cells along the fastest axis within `reach` cells of the cell of x:
   /// the points of a run are the contiguous range [first, last) of sorted().
   template <class G>

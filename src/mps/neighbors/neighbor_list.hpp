@@ -25,7 +25,6 @@ struct NeighborList {
     const Index end = level + 1 == static_cast<int>(radius.size()) ? offset[i + 1] : level_end[level][i];
     return {index.data() + offset[i], static_cast<std::size_t>(end - offset[i])};
   }
-  Index n_rows() const { return offset.empty() ? 0 : static_cast<Index>(offset.size()) - 1; }
 };
 
 /// The list of one radius of a NeighborList: what the operators use.
@@ -33,8 +32,6 @@ class NeighborView {
  public:
   NeighborView(const NeighborList& list, int level) : list_(&list), level_(level) {}
   std::span<const Index> of(Index i) const { return list_->of(i, level_); }
-  Real radius() const { return list_->radius[level_]; }
-  Index n_rows() const { return list_->n_rows(); }
 
  private:
   const NeighborList* list_;

@@ -191,15 +191,14 @@ bool ConjugateGradient::setup_coarse(const CsrMatrix& a, const CoarseSpace& coar
   return factorised;
 }
 
-void ConjugateGradient::coarse_solve(const Real* r) {
+void ConjugateGradient::restrict_residual(const Real* r) {
   const Index m = static_cast<Index>(rc_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
   for (Index big = 0; big < m; ++big) {
     Real s = 0;
     for (Index k = aggregate_start_[big]; k < aggregate_start_[big + 1]; ++k) s += r[aggregate_rows_[k]];
     rc_[big] = s;
   }
-  ec_ = coarse_factor_.solve(rc_);
 }
 
 SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
@@ -238,11 +237,12 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
     return stats;
   }
   const bool coarse_level = setup_coarse(a, coarse);
-  const Index m = coarse_level ? static_cast<Index>(rc_.size()) : 0;
   // z = M^-1 r = D^-1 r (+ Z E^-1 Z^T r); r . z = sum r^2 / d (+ rc . ec)
   Real rz = deterministic_sum(n, partial_, [&](Index i) { return r[i] * r[i] * dinv[i]; });
   if (coarse_level) {
-    coarse_solve(r);
+#pragma omp parallel
+    restrict_residual(r);
+    ec_ = coarse_factor_.solve(rc_);
     rz += rc_.dot(ec_);
   }
   // The iterations run in one parallel region: its threads share the work of every pass and each adds up the
@@ -253,7 +253,6 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
   update_partial_.assign(2 * update_blocks, 0);
   Real* pq_partial = product_partial_.data();
   Real* rr_partial = update_partial_.data();
-  Real* rc = rc_.data();
   Real coarse_dot = 0;
   Index iterations = 0;
   bool converged = false;
@@ -304,13 +303,7 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
         break;
       }
       if (coarse_level) {
-#pragma omp for schedule(static)
-        for (Index big = 0; big < m; ++big) {
-          Real sum = 0;
-          for (Index k = aggregate_start_[big]; k < aggregate_start_[big + 1]; ++k)
-            sum += r[aggregate_rows_[k]];
-          rc[big] = sum;
-        }
+        restrict_residual(r);
 #pragma omp single
         {
           ec_ = coarse_factor_.solve(rc_);

@@ -31,8 +31,9 @@ class ConjugateGradient final : public LinearSolver {
  private:
   /// E = Z^T A Z and its factorisation; false when there is no usable coarse space.
   bool setup_coarse(const CsrMatrix& a, const CoarseSpace& coarse);
-  /// rc = Z^T r (over the aggregates' rows, in row order), then ec = E^-1 rc.
-  void coarse_solve(const Real* r);
+  /// rc = Z^T r (over the aggregates' rows, in row order). A work-sharing loop: call it from every thread of
+  /// a parallel region.
+  void restrict_residual(const Real* r);
 
   SolverSettings settings_;
   bool two_level_;
