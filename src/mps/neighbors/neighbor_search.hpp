@@ -1,7 +1,7 @@
 #pragma once
-/// The neighbour search of a run: a cell list and one Verlet list per kernel radius, rebuilt only when the
-/// particles have moved far enough to invalidate them, and then shared by every operator until the next
-/// rebuild.
+/// The neighbour search of a run: a cell list and one nested Verlet list for all kernel radii, rebuilt only
+/// when the particles have moved far enough to invalidate them, and then shared by every operator until the
+/// next rebuild.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
