@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -121,6 +122,24 @@ int report_input_error(const fs::path& file, const InputError& e) {
   return 2;
 }
 
+namespace {
+
+/// The four kernel radii of a step with their lattice reference values (names as in summary.json).
+std::vector<RunSummary::Radius> radius_facts(const StepSettings<2>& s) {
+  const std::pair<const char*, Real> radii[] = {{"number_density", s.radii.number_density},
+                                                {"gradient", s.radii.gradient},
+                                                {"divergence", s.radii.divergence},
+                                                {"laplacian", s.radii.laplacian}};
+  std::vector<RunSummary::Radius> facts;
+  for (const auto& [name, r] : radii) {
+    const auto ref = lattice_reference<2>(r * s.spacing, s.spacing);
+    facts.push_back({name, r, ref.n0, ref.lambda / (s.spacing * s.spacing)});
+  }
+  return facts;
+}
+
+}  // namespace
+
 void print_case_facts(const Case& c) {
   const auto& s = c.run.step;
   const auto& p = c.particles;
@@ -128,14 +147,10 @@ void print_case_facts(const Case& c) {
   fmt::print("particles   {} fluid, {} wall, {} dummy, {} rigid ({} in all), l0 = {:g} m\n",
              p.count(ParticleKind::fluid), p.count(ParticleKind::wall), p.count(ParticleKind::dummy),
              p.count(ParticleKind::rigid), p.size(), s.spacing);
-  const std::pair<const char*, Real> radii[] = {{"number density", s.radii.number_density},
-                                                {"gradient", s.radii.gradient},
-                                                {"divergence", s.radii.divergence},
-                                                {"laplacian", s.radii.laplacian}};
-  for (const auto& [name, r] : radii) {
-    const auto ref = lattice_reference<2>(r * s.spacing, s.spacing);
-    fmt::print("radius      {:<15} r_e = {:.3g} l0   n0 = {:.6g}   lambda = {:.6g} l0^2\n", name, r, ref.n0,
-               ref.lambda / (s.spacing * s.spacing));
+  for (auto radius : radius_facts(s)) {
+    std::replace(radius.name.begin(), radius.name.end(), '_', ' ');
+    fmt::print("radius      {:<15} r_e = {:.3g} l0   n0 = {:.6g}   lambda = {:.6g} l0^2\n", radius.name,
+               radius.radius_l0, radius.n0, radius.lambda_l0sq);
   }
   const Real dt = c.run.time.dt;
   const Real courant = s.source.c_s * dt / s.spacing;
@@ -188,15 +203,7 @@ RunSummary execute(Case& c, const fs::path& folder, bool quiet, std::vector<RunO
   summary.wall = c.particles.count(ParticleKind::wall);
   summary.dummy = c.particles.count(ParticleKind::dummy);
   summary.rigid = c.particles.count(ParticleKind::rigid);
-  const auto& st = c.run.step;
-  const std::pair<const char*, Real> radii[] = {{"number_density", st.radii.number_density},
-                                                {"gradient", st.radii.gradient},
-                                                {"divergence", st.radii.divergence},
-                                                {"laplacian", st.radii.laplacian}};
-  for (const auto& [name, r] : radii) {
-    const auto ref = lattice_reference<2>(r * st.spacing, st.spacing);
-    summary.radii.push_back({name, r, ref.n0, ref.lambda / (st.spacing * st.spacing)});
-  }
+  summary.radii = radius_facts(c.run.step);
   summary.result.status = "running";
   write_summary(folder / "summary.json", summary);
 

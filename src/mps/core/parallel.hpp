@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <span>
 #include <vector>
 
 #include "mps/core/types.hpp"
@@ -46,10 +47,6 @@ T parallel_max(Index n, T init, F&& f) {
   return best;
 }
 
-}  // namespace mps
-
-namespace mps {
-
 /// Resizes a vector whose content is about to be overwritten entirely: when it must grow, the old storage is
 /// freed before the new one is taken (no copy, never both at once) and 5% headroom is kept for the next
 /// steps.
@@ -60,6 +57,18 @@ void resize_for_overwrite(std::vector<T>& v, std::size_t size) {
     v.reserve(size + size / 20);
   }
   v.resize(size);
+}
+
+/// Groups the items 0 .. key.size() - 1 by their key in [0, n_keys) (a counting sort): the items of key k are
+/// order[start[k] .. start[k + 1]), in increasing item order.
+inline void group_by_key(std::span<const Index> key, Index n_keys, std::vector<Index>& start,
+                         std::vector<Index>& order) {
+  start.assign(n_keys + 1, 0);
+  for (Index k : key) ++start[k + 1];
+  for (Index k = 0; k < n_keys; ++k) start[k + 1] += start[k];
+  order.resize(key.size());
+  std::vector<Index> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < key.size(); ++i) order[fill[key[i]]++] = static_cast<Index>(i);
 }
 
 }  // namespace mps

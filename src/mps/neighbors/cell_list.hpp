@@ -43,12 +43,7 @@ class CellList {
     cell_of_particle_.resize(n);
     parallel_for(n, [&](Index i) { cell_of_particle_[i] = linear(coord_of(points[i])); });
     // counting sort; the order within a cell is the particle order, so a sorted set stays sorted
-    start_.assign(total + 1, 0);
-    for (Index i = 0; i < n; ++i) ++start_[cell_of_particle_[i] + 1];
-    for (Index c = 0; c < total; ++c) start_[c + 1] += start_[c];
-    sorted_.resize(n);
-    std::vector<Index> fill(start_.begin(), start_.end() - 1);
-    for (Index i = 0; i < n; ++i) sorted_[fill[cell_of_particle_[i]]++] = i;
+    group_by_key(cell_of_particle_, total, start_, sorted_);
   }
 
   /// Tells the list that the particles were renumbered in its own sorted order (new index k = sorted()[k]).

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mps/core/parallel.hpp"
+
 namespace mps {
 
 namespace {
@@ -111,15 +113,8 @@ bool ConjugateGradient::setup_coarse(const CsrMatrix& a, const CoarseSpace& coar
   const Index n = a.n, m = coarse.n_aggregates;
   if (!two_level_ || m < 2 || static_cast<Index>(coarse.aggregate_of_row.size()) != n) return false;
   aggregate_ = coarse.aggregate_of_row.data();
-  // rows grouped by aggregate (counting sort, rows in increasing order within an aggregate)
-  aggregate_start_.assign(m + 1, 0);
-  for (Index i = 0; i < n; ++i) ++aggregate_start_[aggregate_[i] + 1];
-  for (Index k = 0; k < m; ++k) aggregate_start_[k + 1] += aggregate_start_[k];
-  aggregate_rows_.resize(n);
-  {
-    std::vector<Index> fill(aggregate_start_.begin(), aggregate_start_.end() - 1);
-    for (Index i = 0; i < n; ++i) aggregate_rows_[fill[aggregate_[i]]++] = i;
-  }
+  // rows grouped by aggregate, in increasing order within an aggregate
+  group_by_key(coarse.aggregate_of_row, m, aggregate_start_, aggregate_rows_);
   // the factorisation of an earlier solve serves while the aggregates are the same cells: E changes with the
   // particles' small moves only, and any symmetric positive definite E keeps the preconditioner so
   if (coarse_analysed_ && coarse.signature != 0 && coarse.signature == coarse_signature_ &&
