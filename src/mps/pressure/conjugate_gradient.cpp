@@ -241,11 +241,14 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
     rz += rc_.dot(ec_);
   }
   // The iterations run in one parallel region: its threads share the work of every pass and each adds up the
-  // same block sums in the same order, so that all take the same decisions; the coarse solve is done by one.
+  // same block sums in the same order, so that all take the same decisions. Every pass over the rows is cut
+  // into the blocks of the product and scheduled alike, so that a thread keeps the same rows from pass to
+  // pass and their cache lines stay in its core's cache (moving them between the cores made the vector
+  // passes 2.5 times slower on 2 threads than on 1); the coarse solve is done by thread 0, which keeps the
+  // coarse factor in its cache.
   const ProductBlocks blocks(a);
-  const Index update_blocks = (n + block - 1) / block;
   product_partial_.assign(blocks.count, 0);
-  update_partial_.assign(2 * update_blocks, 0);
+  update_partial_.assign(2 * blocks.count, 0);
   Real* pq_partial = product_partial_.data();
   Real* rr_partial = update_partial_.data();
   Real coarse_dot = 0;
@@ -259,35 +262,36 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
       if (coarse_level) {
         const Real* ec = ec_.data();
 #pragma omp for schedule(static)
-        for (Index i = 0; i < n; ++i) {
-          p[i] = dinv[i] * r[i] + ec[aggregate_[i]] + beta * p[i];
-          q[i] = 0;
-        }
+        for (Index k = 0; k < blocks.count; ++k)
+          for (Index i = k * blocks.size, end = std::min(n, i + blocks.size); i < end; ++i) {
+            p[i] = dinv[i] * r[i] + ec[aggregate_[i]] + beta * p[i];
+            q[i] = 0;
+          }
       } else {
 #pragma omp for schedule(static)
-        for (Index i = 0; i < n; ++i) {
-          p[i] = dinv[i] * r[i] + beta * p[i];
-          q[i] = 0;
-        }
+        for (Index k = 0; k < blocks.count; ++k)
+          for (Index i = k * blocks.size, end = std::min(n, i + blocks.size); i < end; ++i) {
+            p[i] = dinv[i] * r[i] + beta * p[i];
+            q[i] = 0;
+          }
       }
       symmetric_product_in_region(a, blocks, p, q, pq_partial);
       const Real alpha = rz_local / sum_in_order(pq_partial, blocks.count);
       // x += alpha p; r -= alpha q; r . D^-1 r and r . r in one pass
 #pragma omp for schedule(static)
-      for (Index kb = 0; kb < update_blocks; ++kb) {
+      for (Index k = 0; k < blocks.count; ++k) {
         Real s_rz = 0, s_rr = 0;
-        const Index end = std::min(n, (kb + 1) * block);
-        for (Index i = kb * block; i < end; ++i) {
+        for (Index i = k * blocks.size, end = std::min(n, i + blocks.size); i < end; ++i) {
           xs[i] += alpha * p[i];
           r[i] -= alpha * q[i];
           s_rz += r[i] * r[i] * dinv[i];
           s_rr += r[i] * r[i];
         }
-        rr_partial[2 * kb] = s_rz;
-        rr_partial[2 * kb + 1] = s_rr;
+        rr_partial[2 * k] = s_rz;
+        rr_partial[2 * k + 1] = s_rr;
       }
-      Real rz_new = sum_in_order(rr_partial, update_blocks, 2);
-      rr_local = sum_in_order(rr_partial + 1, update_blocks, 2);
+      Real rz_new = sum_in_order(rr_partial, blocks.count, 2);
+      rr_local = sum_in_order(rr_partial + 1, blocks.count, 2);
       if (rr_local <= threshold2 || it == settings_.max_iterations) {
 #pragma omp single
         {
@@ -299,11 +303,12 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
       }
       if (coarse_level) {
         restrict_residual(r);
-#pragma omp single
+#pragma omp masked
         {
           ec_ = coarse_factor_.solve(rc_);
           coarse_dot = rc_.dot(ec_);
         }
+#pragma omp barrier
         rz_new += coarse_dot;
       }
       beta = rz_new / rz_local;

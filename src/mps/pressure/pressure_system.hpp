@@ -34,12 +34,23 @@ struct PressureSystem {
   CoarseSpace coarse() const { return {aggregate_of_row, n_aggregates, aggregate_signature}; }
 };
 
-/// Groups the rows into aggregates: the rows whose particles lie in the same square (cubic) cell of side
-/// `cell` [m], numbered in the lexicographic order of the cells (the last axis slowest), so that the same set
-/// of cells gets the same numbering from one step to the next whatever the particle order; the signature
-/// hashes that set.
+/// The axes 0, 1, .. in order (the first varies fastest).
 template <int Dim>
-void assign_aggregates(std::span<const Vec<Dim>> x, Real cell, PressureSystem& sys) {
+constexpr std::array<int, Dim> natural_axis_order() {
+  std::array<int, Dim> axes{};
+  for (int d = 0; d < Dim; ++d) axes[d] = d;
+  return axes;
+}
+
+/// Groups the rows into aggregates: the rows whose particles lie in the same square (cubic) cell of side
+/// `cell` [m], numbered in the lexicographic order of the cells with the axes in the order `axes` (the first
+/// fastest), so that the same set of cells gets the same numbering from one step to the next whatever the
+/// particle order; the signature hashes that set. Pass the axis order of the particles' cell sort
+/// (CellList::axis_order): the aggregates then follow the rows, and a thread that owns a range of rows in
+/// the solver owns the aggregates over them.
+template <int Dim>
+void assign_aggregates(std::span<const Vec<Dim>> x, Real cell, PressureSystem& sys,
+                       const std::array<int, Dim>& axes = natural_axis_order<Dim>()) {
   const Index rows = sys.n_unknowns();
   sys.aggregate_of_row.resize(rows);
   sys.n_aggregates = 0;
@@ -58,7 +69,7 @@ void assign_aggregates(std::span<const Vec<Dim>> x, Real cell, PressureSystem& s
   }
   std::array<long long, Dim> stride{};
   long long total = 1;
-  for (int d = 0; d < Dim; ++d) stride[d] = total, total *= upper[d] - lower[d] + 1;
+  for (int d : axes) stride[d] = total, total *= upper[d] - lower[d] + 1;
   auto key_of = [&](const Cell& c) {
     long long k = 0;
     for (int d = 0; d < Dim; ++d) k += stride[d] * (c[d] - lower[d]);
