@@ -46,10 +46,19 @@ struct ProductBlocks {
   }
 };
 
+/// Does nothing to a range of rows.
+struct NoPreparation {
+  void operator()(Index, Index) const {}
+};
+
 /// The product inside a parallel region (orphaned work-sharing loops; every thread of the region must call
-/// it). Writes v . A v of block b to partial[b]; q must be zero or hold terms to add to.
+/// it). Writes v . A v of block b to partial[b]; q must be zero or hold terms to add to, unless `prepare`
+/// writes them: prepare(first, last) is called for the rows [first, last) of every block before any product
+/// term reads v or writes q there, by the thread that owns the block in the other passes (an even block
+/// prepares itself and the odd block after it, the only rows its product touches in its phase).
+template <class Prepare = NoPreparation>
 void symmetric_product_in_region(const CsrMatrix& a, const ProductBlocks& blocks, const Real* v_in,
-                                 Real* q_out, Real* partial) {
+                                 Real* q_out, Real* partial, Prepare&& prepare = {}) {
   const Real* __restrict v = v_in;
   Real* __restrict q = q_out;
   const Index n = a.n;
@@ -59,6 +68,10 @@ void symmetric_product_in_region(const CsrMatrix& a, const ProductBlocks& blocks
   for (Index phase = 0; phase < 2; ++phase) {
 #pragma omp for schedule(static)
     for (Index b = phase; b < blocks.count; b += 2) {
+      if (phase == 0) {
+        prepare(b * blocks.size, std::min(n, (b + 1) * blocks.size));
+        if (b + 1 < blocks.count) prepare((b + 1) * blocks.size, std::min(n, (b + 2) * blocks.size));
+      }
       Real s = 0;
       const Index end = std::min(n, (b + 1) * blocks.size);
       for (Index i = b * blocks.size; i < end; ++i) {
@@ -258,24 +271,23 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
   {
     Real beta = 0, rz_local = rz, rr_local = rr;
     for (Index it = 1; it <= settings_.max_iterations; ++it) {
-      // p = z + beta p, q = 0; then q = A p and p . q
+      // p = z + beta p and q = 0, block by block inside the product's first phase; then q = A p and p . q
       if (coarse_level) {
         const Real* ec = ec_.data();
-#pragma omp for schedule(static)
-        for (Index k = 0; k < blocks.count; ++k)
-          for (Index i = k * blocks.size, end = std::min(n, i + blocks.size); i < end; ++i) {
+        symmetric_product_in_region(a, blocks, p, q, pq_partial, [&](Index first, Index last) {
+          for (Index i = first; i < last; ++i) {
             p[i] = dinv[i] * r[i] + ec[aggregate_[i]] + beta * p[i];
             q[i] = 0;
           }
+        });
       } else {
-#pragma omp for schedule(static)
-        for (Index k = 0; k < blocks.count; ++k)
-          for (Index i = k * blocks.size, end = std::min(n, i + blocks.size); i < end; ++i) {
+        symmetric_product_in_region(a, blocks, p, q, pq_partial, [&](Index first, Index last) {
+          for (Index i = first; i < last; ++i) {
             p[i] = dinv[i] * r[i] + beta * p[i];
             q[i] = 0;
           }
+        });
       }
-      symmetric_product_in_region(a, blocks, p, q, pq_partial);
       const Real alpha = rz_local / sum_in_order(pq_partial, blocks.count);
       // x += alpha p; r -= alpha q; r . D^-1 r and r . r in one pass
 #pragma omp for schedule(static)
