@@ -63,7 +63,7 @@ struct Tank {
         p.n_active(), stencil(4.0), eq, source, p.pressure,
         [&](Index i) { return carries_pressure(p.kind[i]) && !p.free_surface[i]; },
         [&](Index j) { return carries_pressure(p.kind[j]); }, system);
-    assign_aggregates<2>(stencil(4.0).x, SolverSettings{}.coarse_cell * l0,
+    assign_aggregates<2>(stencil(4.0).x, SolverSettings{}.coarse_cell * l0, 4.0 * l0,
                          system);  // the default aggregates
   }
 };

@@ -3,7 +3,9 @@
 /// vectors, with dot products summed over fixed blocks in a fixed order, so that the result does not depend
 /// on the number of threads. The preconditioner is Jacobi, optionally with an additive coarse correction on
 /// aggregates of particles (M^-1 = D^-1 + Z E^-1 Z^T, Z piecewise constant on the aggregates, E = Z^T A Z
-/// factorised by sparse Cholesky): it removes the smooth pressure modes on which Jacobi-CG stalls.
+/// factorised by Eigen's sparse Cholesky in the aggregates' nested-dissection order, its triangular solves
+/// split over two threads): it removes the smooth pressure modes on which Jacobi-CG stalls.
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -24,6 +26,11 @@ class ConjugateGradient final : public LinearSolver {
       : settings_(settings), two_level_(two_level) {}
   SolveStats solve(const CsrMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                    const CoarseSpace& coarse = {}) override;
+  /// Whether the last coarse factorisation solves its two halves on two threads (for tests and reports).
+  bool coarse_solve_split() const { return coarse_parts_[1] > 0; }
+  /// E^-1 Z^T r, the coarse correction of the preconditioner for the matrix `a` and the aggregates `coarse`,
+  /// computed as in a solve (for tests); empty when there is no coarse level.
+  Eigen::VectorXd coarse_correction(const CsrMatrix& a, const CoarseSpace& coarse, const Eigen::VectorXd& r);
   std::string_view name() const override {
     return to_string(two_level_ ? SolverMethod::cg_two_level : SolverMethod::cg_jacobi);
   }
@@ -31,9 +38,9 @@ class ConjugateGradient final : public LinearSolver {
  private:
   /// E = Z^T A Z and its factorisation; false when there is no usable coarse space.
   bool setup_coarse(const CsrMatrix& a, const CoarseSpace& coarse);
-  /// rc = Z^T r (over the aggregates' rows, in row order). A work-sharing loop: call it from every thread of
-  /// a parallel region.
-  void restrict_residual(const Real* r);
+  /// rc = Z^T r (over the aggregates' rows, in row order), ec = E^-1 rc; returns rc . ec. Call it from
+  /// every thread of a parallel region: it runs on two threads (see coarse_ordering.hpp).
+  Real coarse_solve_in_region(const Real* r);
 
   SolverSettings settings_;
   bool two_level_;
@@ -47,7 +54,11 @@ class ConjugateGradient final : public LinearSolver {
   bool coarse_analysed_ = false;
   std::uint64_t coarse_signature_ = 0;  ///< of the aggregates coarse_factor_ was computed for
   Index coarse_age_ = 0;                ///< solves it has served
-  Eigen::SimplicialLLT<Eigen::SparseMatrix<Real>> coarse_factor_;
+  /// factorised in the aggregates' own (nested-dissection) order
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<Real>, Eigen::Lower, Eigen::NaturalOrdering<int>> coarse_factor_;
+  std::array<Index, 3> coarse_parts_{};  ///< the halves and separator the factor keeps apart (CoarseSpace)
+  std::vector<Real> separator_sum_;      ///< the halves' forward terms for the separator's rows
+  std::array<Real, 3> coarse_dot_{};     ///< rc . ec over the first half, the second, the separator
 };
 
 }  // namespace mps

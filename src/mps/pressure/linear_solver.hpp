@@ -1,5 +1,6 @@
 #pragma once
 /// Linear solvers for the pressure system, behind one small interface.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -41,6 +42,10 @@ struct CoarseSpace {
   /// Names the set of aggregates (their cells), not the rows in them: equal signatures mean the same coarse
   /// unknowns in the same order, so a solver may keep the coarse factorisation of an earlier solve.
   std::uint64_t signature = 0;
+  /// Sizes of the top-level parts of the numbering (nested dissection): no row of an aggregate in
+  /// [0, parts[0]) couples to a row of one in [parts[0], parts[0] + parts[1]); the last parts[2] aggregates
+  /// separate them. {0, 0, 0} or {n_aggregates, 0, 0} when the numbering is not split.
+  std::array<Index, 3> parts{};
 };
 
 /// Solves A x = b for a symmetric positive definite A.

@@ -14,6 +14,7 @@
 #include "mps/core/parallel.hpp"
 #include "mps/core/particle_kind.hpp"
 #include "mps/operators/point_operators.hpp"
+#include "mps/pressure/coarse_ordering.hpp"
 #include "mps/pressure/csr_matrix.hpp"
 #include "mps/pressure/linear_solver.hpp"
 
@@ -28,10 +29,13 @@ struct PressureSystem {
   std::vector<Index> particle_of;       ///< row -> particle
   std::vector<Index> aggregate_of_row;  ///< coarse aggregate of each row (two-level preconditioner)
   Index n_aggregates = 0;
-  std::uint64_t aggregate_signature = 0;  ///< names the set of aggregate cells (CoarseSpace::signature)
+  std::uint64_t aggregate_signature = 0;   ///< names the set of aggregate cells (CoarseSpace::signature)
+  std::array<Index, 3> aggregate_parts{};  ///< CoarseSpace::parts
 
   Index n_unknowns() const { return matrix.n; }
-  CoarseSpace coarse() const { return {aggregate_of_row, n_aggregates, aggregate_signature}; }
+  CoarseSpace coarse() const {
+    return {aggregate_of_row, n_aggregates, aggregate_signature, aggregate_parts};
+  }
 };
 
 /// The axes 0, 1, .. in order (the first varies fastest).
@@ -43,18 +47,21 @@ constexpr std::array<int, Dim> natural_axis_order() {
 }
 
 /// Groups the rows into aggregates: the rows whose particles lie in the same square (cubic) cell of side
-/// `cell` [m], numbered in the lexicographic order of the cells with the axes in the order `axes` (the first
-/// fastest), so that the same set of cells gets the same numbering from one step to the next whatever the
-/// particle order; the signature hashes that set. Pass the axis order of the particles' cell sort
+/// `cell` [m], numbered in the nested-dissection order of the cells (coarse_ordering.hpp), its pieces in the
+/// lexicographic order of the cells with the axes in the order `axes` (the first fastest), so that the same
+/// set of cells gets the same numbering from one step to the next whatever the particle order; the
+/// signature hashes that set. `coupling` [m] is the radius within which two rows couple in the matrix (the
+/// Laplacian radius): it sets the separators' thickness. Pass the axis order of the particles' cell sort
 /// (CellList::axis_order): the aggregates then follow the rows, and a thread that owns a range of rows in
-/// the solver owns the aggregates over them.
+/// the solver owns most of the aggregates over them.
 template <int Dim>
-void assign_aggregates(std::span<const Vec<Dim>> x, Real cell, PressureSystem& sys,
+void assign_aggregates(std::span<const Vec<Dim>> x, Real cell, Real coupling, PressureSystem& sys,
                        const std::array<int, Dim>& axes = natural_axis_order<Dim>()) {
   const Index rows = sys.n_unknowns();
   sys.aggregate_of_row.resize(rows);
   sys.n_aggregates = 0;
   sys.aggregate_signature = 0;
+  sys.aggregate_parts = {};
   if (rows == 0) return;
   using Cell = std::array<long long, Dim>;
   auto cell_of = [&](Index r) {
@@ -95,14 +102,25 @@ void assign_aggregates(std::span<const Vec<Dim>> x, Real cell, PressureSystem& s
           static_cast<Index>(std::lower_bound(used.begin(), used.end(), key_of(cell_of(r))) - used.begin());
     sys.n_aggregates = static_cast<Index>(used.size());
   }
+  // renumbered in nested-dissection order; rows with a pair closer than `coupling` are in cells less than
+  // ceil(coupling / cell) + 1 layers apart
+  std::vector<Cell> cells(used.size());
+  for (std::size_t a = 0; a < used.size(); ++a)
+    for (int d = 0; d < Dim; ++d) cells[a][d] = lower[d] + (used[a] / stride[d]) % (upper[d] - lower[d] + 1);
+  const auto width = static_cast<long long>(std::ceil(coupling / cell - 1e-9));
+  const Dissection dissection = nested_dissection<Dim>(cells, width);
+  sys.aggregate_parts = {dissection.first, dissection.second, dissection.separator};
+  std::vector<Index> renumber(used.size());
+  for (std::size_t k = 0; k < used.size(); ++k) renumber[dissection.order[k]] = static_cast<Index>(k);
+  for (Index& a : sys.aggregate_of_row) a = renumber[a];
   // FNV-1a over the absolute cell coordinates of the aggregates, in their order
   std::uint64_t h = 1469598103934665603ULL;
   auto mix = [&](long long v) {
     for (int b = 0; b < 8; ++b)
       h = (h ^ ((static_cast<std::uint64_t>(v) >> (8 * b)) & 0xff)) * 1099511628211ULL;
   };
-  for (long long k : used)
-    for (int d = Dim - 1; d >= 0; --d) mix(lower[d] + (k / stride[d]) % (upper[d] - lower[d] + 1));
+  for (Index a : dissection.order)
+    for (int d = Dim - 1; d >= 0; --d) mix(cells[a][d]);
   sys.aggregate_signature = h;
 }
 

@@ -82,7 +82,8 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
       [&](Index i) { return carries_pressure(kind[i]) && !surface[i]; },
       [&](Index j) { return carries_pressure(kind[j]); }, system_);
   if (settings_.solver.method == SolverMethod::cg_two_level)
-    assign_aggregates<Dim>(lap.x, settings_.solver.coarse_cell * settings_.spacing, system_,
+    assign_aggregates<Dim>(lap.x, settings_.solver.coarse_cell * settings_.spacing,
+                           settings_.radii.laplacian * settings_.spacing, system_,
                            search_.cells().axis_order());
   report.unknowns = system_.n_unknowns();
   t = timer.add(Stage::ppe_assembly, t);

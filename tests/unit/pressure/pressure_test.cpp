@@ -8,7 +8,10 @@
 #include <Eigen/SparseCholesky>
 
 #include "../lattice.hpp"
+#include "mps/core/parallel.hpp"
 #include "mps/operators/reference_values.hpp"
+#include "mps/pressure/coarse_ordering.hpp"
+#include "mps/pressure/conjugate_gradient.hpp"
 #include "mps/pressure/free_surface.hpp"
 #include "mps/pressure/linear_solver.hpp"
 #include "mps/pressure/pressure_system.hpp"
@@ -154,7 +157,7 @@ TEST(LinearSolver, EverySolverGivesTheReferencePressureWithinItsTolerance) {
       SolverSettings settings;
       settings.method = method;
       settings.tolerance = tolerance;
-      assign_aggregates<2>(b.p.position, cell * l0, b.sys);
+      assign_aggregates<2>(b.p.position, cell * l0, 4.0 * l0, b.sys);
       auto solver = make_linear_solver(settings);
       Eigen::VectorXd x = Eigen::VectorXd::Zero(b.sys.n_unknowns());
       const SolveStats stats = solver->solve(b.sys.matrix, b.sys.rhs, x, b.sys.coarse());
@@ -164,6 +167,90 @@ TEST(LinearSolver, EverySolverGivesTheReferencePressureWithinItsTolerance) {
       EXPECT_LE(residual, 1.01 * tolerance);
       EXPECT_LE((x - reference).norm() / reference.norm(), kappa * residual);
     }
+}
+
+/// Checks a dissection of `cells` with separators `width` layers thick: a permutation, halves that never
+/// come within `width` layers of each other, halves of nearly equal size and a separator of one cut.
+template <int Dim>
+void expect_valid_dissection(const std::vector<std::array<long long, Dim>>& cells, long long width,
+                             Index separator_cells) {
+  const Dissection d = nested_dissection<Dim>(cells, width);
+  ASSERT_EQ(d.order.size(), cells.size());
+  std::vector<Index> sorted = d.order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], static_cast<Index>(k));
+  EXPECT_EQ(d.first + d.second + d.separator, static_cast<Index>(cells.size()));
+  EXPECT_LE(std::abs(d.first - d.second), d.separator + 1);
+  EXPECT_EQ(d.separator, separator_cells);
+  for (Index a = 0; a < d.first; ++a)
+    for (Index b = d.first; b < d.first + d.second; ++b) {
+      const auto &u = cells[d.order[a]], &v = cells[d.order[b]];
+      bool apart = false;
+      for (int k = 0; k < Dim; ++k) apart = apart || std::abs(u[k] - v[k]) > width;
+      ASSERT_TRUE(apart) << "cells " << d.order[a] << " and " << d.order[b] << " couple";
+    }
+}
+
+TEST(CoarseOrdering, NestedDissectionSeparatesTheHalvesIn2DAnd3D) {
+  // a long shallow tank of 60 x 12 cells with a step in its floor, cut across its length
+  std::vector<std::array<long long, 2>> tank;
+  for (long long y = 0; y < 12; ++y)
+    for (long long x = 0; x < 60; ++x)
+      if (!(x > 40 && y < 3)) tank.push_back({x, y});
+  expect_valid_dissection<2>(tank, 1, 12);
+  expect_valid_dissection<2>(tank, 2, 24);
+  std::vector<std::array<long long, 3>> box;
+  for (long long z = 0; z < 6; ++z)
+    for (long long y = 0; y < 14; ++y)
+      for (long long x = 0; x < 8; ++x) box.push_back({x, y, z});
+  expect_valid_dissection<3>(box, 1, 8 * 6);
+  // too few cells to cut: all first half
+  const Dissection small = nested_dissection<2>(std::vector<std::array<long long, 2>>{{0, 0}, {1, 0}}, 1);
+  EXPECT_EQ(small.first, 2);
+  EXPECT_EQ(small.second + small.separator, 0);
+}
+
+TEST(LinearSolver, TwoLevelSolveSplitsTheCoarseSolveAndGivesTheSameBitsOnOneAndTwoThreads) {
+  Block b(0.15, 60);
+  assign_aggregates<2>(b.p.position, 2.0 * l0, 4.0 * l0, b.sys);
+  const auto parts = b.sys.coarse().parts;
+  ASSERT_GT(parts[1], 0);
+  SolverSettings settings;
+  settings.tolerance = 1e-10;
+  const int threads = thread_count();
+  std::vector<Eigen::VectorXd> x;
+  for (int t : {1, 2}) {
+    set_thread_count(t);
+    ConjugateGradient solver(settings, true);
+    x.push_back(Eigen::VectorXd::Zero(b.sys.n_unknowns()));
+    const SolveStats stats = solver.solve(b.sys.matrix, b.sys.rhs, x.back(), b.sys.coarse());
+    EXPECT_TRUE(stats.converged);
+    EXPECT_TRUE(solver.coarse_solve_split());
+    EXPECT_LE((b.sys.rhs - b.sys.matrix.full() * x.back()).norm(), 1.01e-10 * b.sys.rhs.norm());
+    EXPECT_LT(stats.iterations, 40);  // the coarse correction works: Jacobi alone needs over 100
+  }
+  set_thread_count(threads);
+  EXPECT_EQ((x[0] - x[1]).cwiseAbs().maxCoeff(), 0.0);
+  // the split coarse solve against a direct solve of E = Z^T A Z built here
+  const Index m = b.sys.n_aggregates, n = b.sys.n_unknowns();
+  Eigen::SparseMatrix<Real> z(n, m);
+  std::vector<Eigen::Triplet<Real>> ones;
+  for (Index r = 0; r < n; ++r) ones.emplace_back(r, b.sys.aggregate_of_row[r], 1.0);
+  z.setFromTriplets(ones.begin(), ones.end());
+  const Eigen::SparseMatrix<Real> e = Eigen::SparseMatrix<Real>(z.transpose()) * b.sys.matrix.full() * z;
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<Real>> direct(e);
+  ASSERT_EQ(direct.info(), Eigen::Success);
+  const Eigen::VectorXd r = b.sys.rhs - b.sys.matrix.full() * Eigen::VectorXd::Constant(n, 1.0);
+  const Eigen::VectorXd reference = direct.solve(Eigen::VectorXd(z.transpose() * r));
+  for (int t : {1, 2}) {
+    set_thread_count(t);
+    ConjugateGradient solver(settings, true);
+    const Eigen::VectorXd ec = solver.coarse_correction(b.sys.matrix, b.sys.coarse(), r);
+    EXPECT_TRUE(solver.coarse_solve_split());
+    ASSERT_EQ(ec.size(), m);
+    EXPECT_LT((ec - reference).norm(), 1e-10 * reference.norm()) << t << " thread(s)";
+  }
+  set_thread_count(threads);
 }
 
 TEST(SourceTerm, ProposedEqualsOriginalWithGammaFromTheCourantNumber) {
