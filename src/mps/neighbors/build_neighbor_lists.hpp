@@ -15,6 +15,18 @@ namespace mps {
 
 namespace detail {
 
+/// Sorts [first, last) in increasing order; linear in the length plus the number of inversions, so fast on
+/// the nearly sorted segments of a list rebuilt before the particles are renumbered (the cells are visited
+/// in the order of the last renumbering).
+inline void insertion_sort(Index* first, Index* last) {
+  for (Index* i = first + (first != last); i < last; ++i) {
+    const Index v = *i;
+    Index* j = i;
+    for (; j > first && *(j - 1) > v; --j) *j = *(j - 1);
+    *j = v;
+  }
+}
+
 /// The two sweeps for a compile-time number of radii, so that the per-level counters and write pointers live
 /// in registers: every candidate updates all of them without a branch.
 template <int Levels, int Dim, class RowFilter>
@@ -81,7 +93,7 @@ void build_nested_lists(const CellList<Dim>& cells, std::span<const Vec<Dim>> x,
         const Index* from = buffer.data() + (start[l] - start[0]) + l;
         Index* to = list.index.data() + start[l];
         std::copy(from, from + (start[l + 1] - start[l]), to);
-        if (sort_rows) std::sort(to, to + (start[l + 1] - start[l]));
+        if (sort_rows) insertion_sort(to, to + (start[l + 1] - start[l]));
       }
     }
   }
