@@ -238,6 +238,12 @@ void print_run_report(const RunSummary& s, const fs::path& folder, bool quiet) {
   fmt::print(
       "PPE         {:.1f} iterations per solve on average, {} at most; largest final residual {:.2g}\n",
       r.mean_iterations, r.max_iterations, r.max_relative_residual);
+  if (r.coarse_solves > 0)
+    fmt::print(
+        "coarse      {:.0f} aggregates on average, factorised for {} of {} solves (largest factor {} "
+        "entries), {} solved as two halves\n",
+        r.mean_coarse_aggregates, r.coarse_factorisations, r.coarse_solves, r.max_coarse_factor_entries,
+        r.split_coarse_solves);
   std::string split;
   for (int k = 0; k < static_cast<int>(Stage::count); ++k) {
     const double sec = r.stages.seconds(static_cast<Stage>(k));

@@ -169,6 +169,15 @@ class CommandLine(unittest.TestCase):
                     "output.snapshots=false", "--set", f'pressure.solver="{solver}"')
             self.assertEqual(r.returncode, 0, r.stderr)
             outs[solver] = mps_results.read_sensors(out)
+            with open(os.path.join(out, "summary.json")) as f:
+                coarse = json.load(f)["ppe"]["coarse"]
+            steps = 50  # 0.015 s at 3e-4 s
+            if solver == "cg-two-level":  # every solve has a coarse level, factorised at least every 10 solves
+                self.assertEqual(coarse["solves"], steps, coarse)
+                self.assertGreaterEqual(coarse["factorisations"], steps // 10, coarse)
+                self.assertGreater(coarse["mean_aggregates"], 10, coarse)
+            else:
+                self.assertEqual(coarse["solves"], 0, coarse)
         reference = outs["eigen-cg-jacobi"]
         for solver in ("cg-two-level", "cg-jacobi"):
             for name in reference:

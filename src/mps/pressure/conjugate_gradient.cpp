@@ -371,6 +371,12 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
     return stats;
   }
   const bool coarse_level = setup_coarse(a, coarse);
+  if (coarse_level) {
+    stats.coarse_aggregates = coarse.n_aggregates;
+    stats.coarse_factor_entries = coarse_factor_.matrixL().nestedExpression().nonZeros();
+    stats.coarse_factorised = coarse_age_ == 1;
+    stats.coarse_split = coarse_solve_split();
+  }
   // z = M^-1 r = D^-1 r (+ Z E^-1 Z^T r); r . z = sum r^2 / d (+ rc . ec)
   Real rz = deterministic_sum(n, partial_, [&](Index i) { return r[i] * r[i] * dinv[i]; });
   if (coarse_level) {

@@ -33,6 +33,11 @@ struct SolveStats {
   Index iterations = 0;
   Real relative_residual = 0;
   bool converged = true;
+  // the coarse level of a two-level solve (zero when it had none)
+  Index coarse_aggregates = 0;
+  Index coarse_factor_entries = 0;  ///< of the Cholesky factor of E in use
+  bool coarse_factorised = false;   ///< E was factorised for this solve (not kept from an earlier one)
+  bool coarse_split = false;        ///< its triangular solves ran as two halves (on two threads)
 };
 
 /// The aggregates of a two-level preconditioner: the aggregate of each row, numbered 0 .. n_aggregates - 1.

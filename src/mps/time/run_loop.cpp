@@ -66,7 +66,7 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   sample(0);
 
   long long iterations = 0;
-  double unknowns = 0, surface = 0, fallbacks = 0;
+  double unknowns = 0, surface = 0, fallbacks = 0, coarse_aggregates = 0;
   bool settled_reported = settings.settling.method == SettlingMethod::none;
   Index s = 0;
   Real t = 0;
@@ -116,6 +116,14 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
       result.max_iterations = std::max(result.max_iterations, report.solve.iterations);
       result.max_relative_residual = std::max(result.max_relative_residual, report.solve.relative_residual);
       unknowns += report.unknowns;
+      if (report.solve.coarse_aggregates > 0) {
+        ++result.coarse_solves;
+        coarse_aggregates += report.solve.coarse_aggregates;
+        result.coarse_factorisations += report.solve.coarse_factorised;
+        result.max_coarse_factor_entries =
+            std::max(result.max_coarse_factor_entries, report.solve.coarse_factor_entries);
+        result.split_coarse_solves += report.solve.coarse_split;
+      }
       surface += report.surface_particles;
       result.list_builds += report.list_builds;
       result.collisions += report.collisions;
@@ -146,6 +154,7 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   const Index solved = std::max<Index>(1, result.steps);
   result.mean_iterations = static_cast<double>(iterations) / solved;
   result.mean_unknowns = unknowns / solved;
+  result.mean_coarse_aggregates = coarse_aggregates / std::max<Index>(1, result.coarse_solves);
   result.mean_surface_particles = surface / solved;
   result.mean_gradient_fallbacks = fallbacks / solved;
   // the last state is always in the snapshots (the failing one too, to see what went wrong)

@@ -40,6 +40,12 @@ struct RunResult {
   Index max_iterations = 0;
   Real max_relative_residual = 0;
   double mean_unknowns = 0;
+  // the coarse level of the two-level solver (zeros for the other solvers)
+  Index coarse_solves = 0;  ///< solves that used it
+  double mean_coarse_aggregates = 0;
+  Index coarse_factorisations = 0;
+  Index max_coarse_factor_entries = 0;
+  Index split_coarse_solves = 0;  ///< solves whose coarse triangular solves ran as two halves
   double mean_surface_particles = 0;
   Index list_builds = 0;
   long long collisions = 0;
