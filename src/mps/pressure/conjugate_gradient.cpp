@@ -11,11 +11,12 @@ namespace {
 
 constexpr Index block = 2048;  // entries per partial sum
 
-/// Entries of the coarse Cholesky factor from which its triangular solves run on two threads (below, the
-/// two extra barriers cost more than half the substitutions). Measured with 2 threads on the Lobovsky dam
-/// break (450 aggregates, 7 500 entries): the coarse part of the 400 solves took 0.14 to 0.18 s on two
-/// threads against 0.22 s on one; on the wave tank (6 300 aggregates, 120 000 entries) the whole solve
-/// 4 to 8% less.
+/// Entries of the coarse Cholesky factor from which its triangular solves run on two threads; smaller factors
+/// are solved by thread 0 alone, where the extra barrier and the halves' imbalance would outweigh half the
+/// substitutions (the value is a guess below the smallest measured factor). Measured with 2 threads on the
+/// Lobovsky dam break (about 500 aggregates, 7 500 entries): the coarse part of the 400 solves took 0.14 to
+/// 0.18 s on two threads against 0.22 s on one; on the wave tank (6 300 aggregates, 120 000 entries) the
+/// whole solve 4 to 8% less.
 constexpr Index kTwoThreadCoarseEntries = 4096;
 
 /// Sum of f(i) over i in [0, n), computed over fixed blocks of indices and added up in block order: the same
@@ -393,8 +394,8 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
   // same block sums in the same order, so that all take the same decisions. Every pass over the rows is cut
   // into the blocks of the product and scheduled alike, so that a thread keeps the same rows from pass to
   // pass and their cache lines stay in its core's cache (moving them between the cores made the vector
-  // passes 2.5 times slower on 2 threads than on 1); the coarse solve is done by thread 0, which keeps the
-  // coarse factor in its cache.
+  // passes 2.5 times slower on 2 threads than on 1); the coarse solve runs on two threads, one per half of
+  // the aggregates (coarse_solve_in_region).
   const ProductBlocks blocks(a);
   product_partial_.assign(blocks.count, 0);
   update_partial_.assign(2 * blocks.count, 0);
