@@ -9,8 +9,6 @@ namespace mps {
 
 namespace {
 
-constexpr Index block = 2048;  // entries per partial sum
-
 /// Entries of the coarse Cholesky factor from which its triangular solves run on two threads; smaller factors
 /// are solved by thread 0 alone, where the extra barrier and the halves' imbalance would outweigh half the
 /// substitutions (the value is a guess below the smallest measured factor). Measured with 2 threads on the
@@ -18,28 +16,6 @@ constexpr Index block = 2048;  // entries per partial sum
 /// 0.18 s on two threads against 0.22 s on one; on the wave tank (6 300 aggregates, 120 000 entries) the
 /// whole solve 4 to 8% less.
 constexpr Index kTwoThreadCoarseEntries = 4096;
-
-/// Sum of f(i) over i in [0, n), computed over fixed blocks of indices and added up in block order: the same
-/// bits whatever the number of threads.
-template <class F>
-Real deterministic_sum(Index n, std::vector<Real>& partial, F&& f) {
-  const Index blocks = (n + block - 1) / block;
-  partial.assign(blocks, 0);
-#pragma omp parallel for schedule(static)
-  for (Index k = 0; k < blocks; ++k) {
-    Real s = 0;
-    const Index end = std::min(n, (k + 1) * block);
-    for (Index i = k * block; i < end; ++i) s += f(i);
-    partial[k] = s;
-  }
-  Real total = 0;
-  for (Real s : partial) total += s;
-  return total;
-}
-
-}  // namespace
-
-namespace {
 
 /// The cut of the rows into the blocks of the symmetric product: blocks of at least the bandwidth, as many as
 /// possible up to 64 and a multiple of 8 where the bandwidth allows it, so that each phase splits evenly over
@@ -53,6 +29,22 @@ struct ProductBlocks {
     size = (a.n + count - 1) / count;
   }
 };
+
+/// Sum of f(i) over the n rows, cut into the product's blocks (scheduled like every other pass, so that each
+/// thread keeps its rows) and added up in block order: the same bits whatever the number of threads.
+template <class F>
+Real block_sum(const ProductBlocks& blocks, Index n, std::vector<Real>& partial, F&& f) {
+  partial.assign(blocks.count, 0);
+#pragma omp parallel for schedule(static)
+  for (Index k = 0; k < blocks.count; ++k) {
+    Real s = 0;
+    for (Index i = k * blocks.size, end = std::min(n, i + blocks.size); i < end; ++i) s += f(i);
+    partial[k] = s;
+  }
+  Real total = 0;
+  for (Real s : partial) total += s;
+  return total;
+}
 
 /// Does nothing to a range of rows.
 struct NoPreparation {
@@ -355,17 +347,19 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
   const Real* bs = b.data();
 
   // r = b - A x, the diagonal, |b|^2
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < n; ++i) q[i] = 0;
-  symmetric_product(a, xs, q, partial_);
-  const Real b_norm2 = deterministic_sum(n, partial_, [&](Index i) {
+  const ProductBlocks blocks(a);
+  partial_.assign(blocks.count, 0);
+#pragma omp parallel
+  symmetric_product_in_region(a, blocks, xs, q, partial_.data(),
+                              [&](Index first, Index last) { std::fill(q + first, q + last, 0.0); });
+  const Real b_norm2 = block_sum(blocks, n, partial_, [&](Index i) {
     dinv[i] = 1 / val[row[i]];  // the diagonal comes first in each row (CsrMatrix)
     r[i] = bs[i] - q[i];
     p[i] = 0;
     return bs[i] * bs[i];
   });
   const Real threshold2 = settings_.tolerance * settings_.tolerance * b_norm2;
-  Real rr = deterministic_sum(n, partial_, [&](Index i) { return r[i] * r[i]; });
+  Real rr = block_sum(blocks, n, partial_, [&](Index i) { return r[i] * r[i]; });
   if (b_norm2 == 0 || rr <= threshold2) {
     stats.relative_residual = b_norm2 > 0 ? std::sqrt(rr / b_norm2) : 0;
     if (b_norm2 == 0) x.setZero();
@@ -379,7 +373,7 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
     stats.coarse_split = coarse_solve_split();
   }
   // z = M^-1 r = D^-1 r (+ Z E^-1 Z^T r); r . z = sum r^2 / d (+ rc . ec)
-  Real rz = deterministic_sum(n, partial_, [&](Index i) { return r[i] * r[i] * dinv[i]; });
+  Real rz = block_sum(blocks, n, partial_, [&](Index i) { return r[i] * r[i] * dinv[i]; });
   if (coarse_level) {
     Real coarse_dot = 0;
 #pragma omp parallel
@@ -396,7 +390,6 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
   // pass and their cache lines stay in its core's cache (moving them between the cores made the vector
   // passes 2.5 times slower on 2 threads than on 1); the coarse solve runs on two threads, one per half of
   // the aggregates (coarse_solve_in_region).
-  const ProductBlocks blocks(a);
   product_partial_.assign(blocks.count, 0);
   update_partial_.assign(2 * blocks.count, 0);
   Real* pq_partial = product_partial_.data();
