@@ -53,12 +53,26 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> listed_pairs(const ParticleSet
   return pairs;
 }
 
+/// The documented order of a nested row: the neighbours within the small radius, then the others, each
+/// segment in increasing index order (whether the particles were renumbered or the segments sorted).
+template <int Dim>
+void expect_sorted_segments(const NeighborSearch<Dim>& search, Real small, Real large, Index n) {
+  for (Index i = 0; i < n; ++i) {
+    const auto inner = search.list(small).of(i), all = search.list(large).of(i);
+    ASSERT_LE(inner.size(), all.size());
+    EXPECT_TRUE(std::equal(inner.begin(), inner.end(), all.begin())) << i;
+    EXPECT_TRUE(std::is_sorted(inner.begin(), inner.end())) << i;
+    EXPECT_TRUE(std::is_sorted(all.begin() + static_cast<std::ptrdiff_t>(inner.size()), all.end())) << i;
+  }
+}
+
 template <int Dim>
 void check_against_brute_force(bool reorder, Real skin) {
   auto p = random_particles<Dim>(Dim == 2 ? 3000 : 4000, 1.0, 5);
   const Real small = Dim == 2 ? 0.021 : 0.06, large = Dim == 2 ? 0.04 : 0.11;
   NeighborSearch<Dim> search({small, large}, {skin});
   search.update(p, reorder, true);
+  expect_sorted_segments(search, small, large, p.size());
   EXPECT_EQ(listed_pairs(p, search.list(small), small), brute_pairs(p, small));
   EXPECT_EQ(listed_pairs(p, search.list(large), large), brute_pairs(p, large));
   // dummies get no row
@@ -78,6 +92,7 @@ void check_against_brute_force(bool reorder, Real skin) {
   // one particle moving further forces a rebuild
   p.position[0][0] += skin;
   EXPECT_TRUE(search.update(p, reorder));
+  expect_sorted_segments(search, small, large, p.size());
   EXPECT_EQ(listed_pairs(p, search.list(small), small), brute_pairs(p, small));
 }
 
