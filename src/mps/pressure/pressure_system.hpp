@@ -64,44 +64,45 @@ void assign_aggregates(std::span<const Vec<Dim>> x, Real cell, Real coupling, Pr
   sys.aggregate_parts = {};
   if (rows == 0) return;
   using Cell = std::array<long long, Dim>;
-  auto cell_of = [&](Index r) {
-    Cell c;
-    for (int d = 0; d < Dim; ++d) c[d] = static_cast<long long>(std::floor(x[sys.particle_of[r]][d] / cell));
-    return c;
-  };
-  Cell lower = cell_of(0), upper = lower;
-  for (Index r = 1; r < rows; ++r) {
-    const Cell c = cell_of(r);
+  std::vector<Cell> row_cell(rows);
+  parallel_for(rows, [&](Index r) {
+    for (int d = 0; d < Dim; ++d)
+      row_cell[r][d] = static_cast<long long>(std::floor(x[sys.particle_of[r]][d] / cell));
+  });
+  Cell lower = row_cell[0], upper = lower;
+  for (const Cell& c : row_cell)
     for (int d = 0; d < Dim; ++d) lower[d] = std::min(lower[d], c[d]), upper[d] = std::max(upper[d], c[d]);
-  }
   std::array<long long, Dim> stride{};
   long long total = 1;
   for (int d : axes) stride[d] = total, total *= upper[d] - lower[d] + 1;
-  auto key_of = [&](const Cell& c) {
+  std::vector<long long> key(rows);
+  parallel_for(rows, [&](Index r) {
     long long k = 0;
-    for (int d = 0; d < Dim; ++d) k += stride[d] * (c[d] - lower[d]);
-    return k;
-  };
-  std::vector<long long> used;  // keys of the occupied cells, increasing
-  if (total <= 16LL * rows + 1024) {
-    std::vector<Index> number(static_cast<std::size_t>(total), -1);
-    for (Index r = 0; r < rows; ++r) number[key_of(cell_of(r))] = 0;
+    for (int d = 0; d < Dim; ++d) k += stride[d] * (row_cell[r][d] - lower[d]);
+    key[r] = k;
+  });
+  // the occupied cells in increasing key order, and the lexicographic number of each row's cell
+  std::vector<long long> used;
+  std::vector<Index> number;  // by key (dense grid) or by row (sparse grid)
+  const bool dense = total <= 16LL * rows + 1024;
+  if (dense) {
+    number.assign(static_cast<std::size_t>(total), -1);
+    for (long long k : key) number[k] = 0;
     for (long long k = 0; k < total; ++k)
       if (number[k] == 0) {
-        number[k] = sys.n_aggregates++;
+        number[k] = static_cast<Index>(used.size());
         used.push_back(k);
       }
-    for (Index r = 0; r < rows; ++r) sys.aggregate_of_row[r] = number[key_of(cell_of(r))];
   } else {  // a sparse coarse grid: number the distinct keys by sorting them
-    used.resize(rows);
-    for (Index r = 0; r < rows; ++r) used[r] = key_of(cell_of(r));
+    used = key;
     std::sort(used.begin(), used.end());
     used.erase(std::unique(used.begin(), used.end()), used.end());
-    for (Index r = 0; r < rows; ++r)
-      sys.aggregate_of_row[r] =
-          static_cast<Index>(std::lower_bound(used.begin(), used.end(), key_of(cell_of(r))) - used.begin());
-    sys.n_aggregates = static_cast<Index>(used.size());
+    number.resize(rows);
+    parallel_for(rows, [&](Index r) {
+      number[r] = static_cast<Index>(std::lower_bound(used.begin(), used.end(), key[r]) - used.begin());
+    });
   }
+  sys.n_aggregates = static_cast<Index>(used.size());
   // renumbered in nested-dissection order; rows with a pair closer than `coupling` are in cells less than
   // ceil(coupling / cell) + 1 layers apart
   std::vector<Cell> cells(used.size());
@@ -112,7 +113,7 @@ void assign_aggregates(std::span<const Vec<Dim>> x, Real cell, Real coupling, Pr
   sys.aggregate_parts = {dissection.first, dissection.second, dissection.separator};
   std::vector<Index> renumber(used.size());
   for (std::size_t k = 0; k < used.size(); ++k) renumber[dissection.order[k]] = static_cast<Index>(k);
-  for (Index& a : sys.aggregate_of_row) a = renumber[a];
+  parallel_for(rows, [&](Index r) { sys.aggregate_of_row[r] = renumber[number[dense ? key[r] : r]]; });
   // FNV-1a over the absolute cell coordinates of the aggregates, in their order
   std::uint64_t h = 1469598103934665603ULL;
   auto mix = [&](long long v) {

@@ -2,6 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -189,6 +193,37 @@ void expect_valid_dissection(const std::vector<std::array<long long, Dim>>& cell
       for (int k = 0; k < Dim; ++k) apart = apart || std::abs(u[k] - v[k]) > width;
       ASSERT_TRUE(apart) << "cells " << d.order[a] << " and " << d.order[b] << " couple";
     }
+}
+
+TEST(CoarseOrdering, AggregatesAreTheOccupiedCellsOnDenseAndSparseGrids) {
+  // a block of points, then the same block with a far copy (a coarse grid too sparse for a dense index)
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<Real> u(0.0, 0.2);
+  for (Real far : {0.0, 1000.0}) {
+    std::vector<Vec<2>> x;
+    for (int k = 0; k < 400; ++k) x.push_back({u(rng) + (k % 2 ? far : 0.0), u(rng)});
+    PressureSystem sys;
+    sys.matrix.n = static_cast<Index>(x.size());
+    for (Index r = 0; r < sys.matrix.n; ++r) sys.particle_of.push_back(r);
+    const Real cell = 0.04;
+    assign_aggregates<2>(x, cell, cell, sys);
+    std::map<std::pair<long long, long long>, Index> of_cell;
+    for (Index r = 0; r < sys.matrix.n; ++r) {
+      const std::pair<long long, long long> c{static_cast<long long>(std::floor(x[r][0] / cell)),
+                                              static_cast<long long>(std::floor(x[r][1] / cell))};
+      const Index a = sys.aggregate_of_row[r];
+      ASSERT_GE(a, 0);
+      ASSERT_LT(a, sys.n_aggregates);
+      const auto [at, inserted] = of_cell.emplace(c, a);
+      EXPECT_EQ(at->second, a) << "rows of one cell in two aggregates";
+    }
+    EXPECT_EQ(static_cast<Index>(of_cell.size()), sys.n_aggregates) << "one aggregate per occupied cell";
+    std::set<Index> distinct;
+    for (const auto& entry : of_cell) distinct.insert(entry.second);
+    EXPECT_EQ(distinct.size(), of_cell.size()) << "two cells in one aggregate";
+    const auto parts = sys.coarse().parts;
+    EXPECT_EQ(parts[0] + parts[1] + parts[2], sys.n_aggregates);
+  }
 }
 
 TEST(CoarseOrdering, NestedDissectionSeparatesTheHalvesIn2DAnd3D) {
