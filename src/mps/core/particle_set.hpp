@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "mps/core/parallel.hpp"
 #include "mps/core/particle_kind.hpp"
 #include "mps/core/types.hpp"
 
@@ -84,6 +85,9 @@ class ParticleSet {
   /// Moves the active particles for which `leaves(i)` holds behind the active range; returns how many left.
   template <class Pred>
   Index retire_if(Pred&& leaves) {
+    // tested in parallel first: on most steps nothing leaves
+    if (parallel_sum<Index>(n_active_, [&](Index i) { return leaves(i) ? Index(1) : Index(0); }) == 0)
+      return 0;
     std::vector<Index> order;
     order.reserve(n_active_);
     for (Index i = 0; i < n_active_; ++i)
@@ -106,8 +110,8 @@ class ParticleSet {
   template <class T>
   static void permute(std::vector<T>& values, std::span<const Index> order) {
     std::vector<T> reordered(order.size());
-    for (std::size_t i = 0; i < order.size(); ++i) reordered[i] = values[order[i]];
-    std::copy(reordered.begin(), reordered.end(), values.begin());
+    parallel_for(static_cast<Index>(order.size()), [&](Index i) { reordered[i] = values[order[i]]; });
+    parallel_for(static_cast<Index>(order.size()), [&](Index i) { values[i] = reordered[i]; });
   }
 
   Index n_active_ = 0;

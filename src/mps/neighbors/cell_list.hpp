@@ -22,12 +22,17 @@ class CellList {
   void build(std::span<const Vec<Dim>> points, Real cell_size) {
     cell_size_ = cell_size;
     const Index n = static_cast<Index>(points.size());
-    lower_.setConstant(std::numeric_limits<Real>::max());
-    Vec<Dim> upper = Vec<Dim>::Constant(std::numeric_limits<Real>::lowest());
-    for (Index i = 0; i < n; ++i) {
-      lower_ = lower_.cwiseMin(points[i]);
-      upper = upper.cwiseMax(points[i]);
-    }
+    // the bounding box, one part per thread (minima and maxima are exact in any order)
+    std::vector<Vec<Dim>> lows(thread_count(), Vec<Dim>::Constant(std::numeric_limits<Real>::max()));
+    std::vector<Vec<Dim>> highs(thread_count(), Vec<Dim>::Constant(std::numeric_limits<Real>::lowest()));
+    const int parts = parallel_chunks(n, [&](Index begin, Index end, int t) {
+      Vec<Dim> lo = lows[t], hi = highs[t];
+      for (Index i = begin; i < end; ++i) lo = lo.cwiseMin(points[i]), hi = hi.cwiseMax(points[i]);
+      lows[t] = lo, highs[t] = hi;
+    });
+    lower_ = lows[0];
+    Vec<Dim> upper = highs[0];
+    for (int t = 1; t < parts; ++t) lower_ = lower_.cwiseMin(lows[t]), upper = upper.cwiseMax(highs[t]);
     if (n == 0) lower_.setZero(), upper.setZero();
     for (int d = 0; d < Dim; ++d)
       dims_[d] = static_cast<int>(std::floor((upper[d] - lower_[d]) / cell_size_)) + 1;
@@ -49,9 +54,11 @@ class CellList {
   /// Tells the list that the particles were renumbered in its own sorted order (new index k = sorted()[k]).
   void renumber_in_sorted_order() {
     std::vector<Index> cells(sorted_.size());
-    for (std::size_t k = 0; k < sorted_.size(); ++k) cells[k] = cell_of_particle_[sorted_[k]];
+    parallel_for(n_points(), [&](Index k) {
+      cells[k] = cell_of_particle_[sorted_[k]];
+      sorted_[k] = k;
+    });
     cell_of_particle_ = std::move(cells);
-    for (std::size_t k = 0; k < sorted_.size(); ++k) sorted_[k] = static_cast<Index>(k);
   }
 
   /// Particle indices in cell-major order (the axis with the fewest cells fastest, see axis_order()).

@@ -62,7 +62,8 @@ class NeighborSearch {
     const auto* kind = p.kind.data();
     build_neighbor_lists<Dim>(
         cells_, x, [kind](Index i) { return kind[i] != ParticleKind::dummy; }, list_, !allow_reorder);
-    reference_.assign(p.position.begin(), p.position.begin() + n);
+    reference_.resize(n);
+    parallel_for(n, [&](Index i) { reference_[i] = p.position[i]; });
     ++n_builds_;
     return true;
   }

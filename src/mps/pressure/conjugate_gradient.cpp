@@ -58,16 +58,18 @@ struct NoPreparation {
 /// prepares itself and the odd block after it, the only rows its product touches in its phase).
 template <class Prepare = NoPreparation>
 void symmetric_product_in_region(const CsrMatrix& a, const ProductBlocks& blocks, const Real* v_in,
-                                 Real* q_out, Real* partial, Prepare&& prepare = {}) {
+                                 Real* q_out, Real* partial, SpinBarrier& barrier, Prepare&& prepare = {}) {
   const Real* __restrict v = v_in;
   Real* __restrict q = q_out;
   const Index n = a.n;
   const Index* __restrict row = a.row_start.data();
   const Index* __restrict col = a.column.data();
   const Real* __restrict val = a.value.data();
+  const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
   for (Index phase = 0; phase < 2; ++phase) {
-#pragma omp for schedule(static)
-    for (Index b = phase; b < blocks.count; b += 2) {
+    // the blocks phase, phase + 2, .. of this thread under schedule(static), then the barrier
+    const auto [first_block, last_block] = static_chunk((blocks.count - phase + 1) / 2, thread, threads);
+    for (Index b = phase + 2 * first_block; b < phase + 2 * last_block; b += 2) {
       if (phase == 0) {
         prepare(b * blocks.size, std::min(n, (b + 1) * blocks.size));
         if (b + 1 < blocks.count) prepare((b + 1) * blocks.size, std::min(n, (b + 2) * blocks.size));
@@ -98,6 +100,7 @@ void symmetric_product_in_region(const CsrMatrix& a, const ProductBlocks& blocks
       }
       partial[b] = s;
     }
+    barrier.wait();
   }
 }
 
@@ -117,8 +120,12 @@ Real sum_in_order(const Real* partial, Index count, Index stride = 1) {
 Real symmetric_product(const CsrMatrix& a, const Real* v, Real* q, std::vector<Real>& partial) {
   const ProductBlocks blocks(a);
   partial.assign(blocks.count, 0);
+  SpinBarrier barrier;
 #pragma omp parallel
-  symmetric_product_in_region(a, blocks, v, q, partial.data());
+  {
+    reset_in_region(barrier);
+    symmetric_product_in_region(a, blocks, v, q, partial.data(), barrier);
+  }
   return sum_in_order(partial.data(), blocks.count);
 }
 
@@ -277,14 +284,15 @@ Real ConjugateGradient::coarse_solve_in_region(const Real* r) {
     return s;
   };
   if (separator == 0 && second == 0) {  // one thread solves, after all have restricted their rows
-#pragma omp for schedule(static)
-    for (Index big = 0; big < m; ++big) restrict_range(big, big + 1);
+    const auto [begin, end] = static_chunk(m, thread, omp_get_num_threads());
+    restrict_range(begin, end);
+    barrier_.wait();
     if (thread == 0) {
       forward_columns(l, 0, m, m, ec, nullptr);
       backward_columns(l, 0, m, ec);
       coarse_dot_ = {dot_range(0, m), 0, 0};
     }
-#pragma omp barrier
+    barrier_.wait();
     return coarse_dot_[0];
   }
   Real* first_sum = separator_sum_.data();
@@ -300,13 +308,13 @@ Real ConjugateGradient::coarse_solve_in_region(const Real* r) {
     forward_columns(l, first, held, held, ec, second_sum);
   }
   if (thread == 0) restrict_range(held, m);
-#pragma omp barrier
+  barrier_.wait();
   if (thread == 0) {
     for (Index s = 0; s < separator; ++s) ec[held + s] = ec[held + s] + first_sum[s] + second_sum[s];
     forward_columns(l, held, m, m, ec, nullptr);
     backward_columns(l, held, m, ec);
   }
-#pragma omp barrier
+  barrier_.wait();
   if (thread == 0) {
     backward_columns(l, 0, first, ec);
     coarse_dot_[0] = dot_range(0, first);
@@ -316,7 +324,7 @@ Real ConjugateGradient::coarse_solve_in_region(const Real* r) {
     backward_columns(l, first, held, ec);
     coarse_dot_[1] = dot_range(first, held);
   }
-#pragma omp barrier
+  barrier_.wait();
   return coarse_dot_[0] + coarse_dot_[1] + coarse_dot_[2];
 }
 
@@ -324,7 +332,10 @@ Eigen::VectorXd ConjugateGradient::coarse_correction(const CsrMatrix& a, const C
                                                      const Eigen::VectorXd& r) {
   if (!setup_coarse(a, coarse)) return {};
 #pragma omp parallel
-  coarse_solve_in_region(r.data());
+  {
+    reset_in_region(barrier_);
+    coarse_solve_in_region(r.data());
+  }
   return ec_;
 }
 
@@ -350,8 +361,11 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
   const ProductBlocks blocks(a);
   partial_.assign(blocks.count, 0);
 #pragma omp parallel
-  symmetric_product_in_region(a, blocks, xs, q, partial_.data(),
-                              [&](Index first, Index last) { std::fill(q + first, q + last, 0.0); });
+  {
+    reset_in_region(barrier_);
+    symmetric_product_in_region(a, blocks, xs, q, partial_.data(), barrier_,
+                                [&](Index first, Index last) { std::fill(q + first, q + last, 0.0); });
+  }
   const Real b_norm2 = block_sum(blocks, n, partial_, [&](Index i) {
     dinv[i] = 1 / val[row[i]];  // the diagonal comes first in each row (CsrMatrix)
     r[i] = bs[i] - q[i];
@@ -378,6 +392,7 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
     Real coarse_dot = 0;
 #pragma omp parallel
     {
+      reset_in_region(barrier_);
       const Real dot = coarse_solve_in_region(r);
 #pragma omp masked
       coarse_dot = dot;
@@ -398,19 +413,22 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
   bool converged = false;
 #pragma omp parallel
   {
+    reset_in_region(barrier_);
+    const auto [first_block, last_block] =
+        static_chunk(blocks.count, omp_get_thread_num(), omp_get_num_threads());
     Real beta = 0, rz_local = rz, rr_local = rr;
     for (Index it = 1; it <= settings_.max_iterations; ++it) {
       // p = z + beta p and q = 0, block by block inside the product's first phase; then q = A p and p . q
       if (coarse_level) {
         const Real* ec = ec_.data();
-        symmetric_product_in_region(a, blocks, p, q, pq_partial, [&](Index first, Index last) {
+        symmetric_product_in_region(a, blocks, p, q, pq_partial, barrier_, [&](Index first, Index last) {
           for (Index i = first; i < last; ++i) {
             p[i] = dinv[i] * r[i] + ec[aggregate_[i]] + beta * p[i];
             q[i] = 0;
           }
         });
       } else {
-        symmetric_product_in_region(a, blocks, p, q, pq_partial, [&](Index first, Index last) {
+        symmetric_product_in_region(a, blocks, p, q, pq_partial, barrier_, [&](Index first, Index last) {
           for (Index i = first; i < last; ++i) {
             p[i] = dinv[i] * r[i] + beta * p[i];
             q[i] = 0;
@@ -419,8 +437,7 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
       }
       const Real alpha = rz_local / sum_in_order(pq_partial, blocks.count);
       // x += alpha p; r -= alpha q; r . D^-1 r and r . r in one pass
-#pragma omp for schedule(static)
-      for (Index k = 0; k < blocks.count; ++k) {
+      for (Index k = first_block; k < last_block; ++k) {
         Real s_rz = 0, s_rr = 0;
         for (Index i = k * blocks.size, end = std::min(n, i + blocks.size); i < end; ++i) {
           xs[i] += alpha * p[i];
@@ -431,6 +448,7 @@ SolveStats ConjugateGradient::solve(const CsrMatrix& a, const Eigen::VectorXd& b
         rr_partial[2 * k] = s_rz;
         rr_partial[2 * k + 1] = s_rr;
       }
+      barrier_.wait();
       Real rz_new = sum_in_order(rr_partial, blocks.count, 2);
       rr_local = sum_in_order(rr_partial + 1, blocks.count, 2);
       if (rr_local <= threshold2 || it == settings_.max_iterations) {

@@ -12,6 +12,7 @@
 
 #include <Eigen/SparseCholesky>
 
+#include "mps/core/spin_barrier.hpp"
 #include "mps/pressure/linear_solver.hpp"
 
 namespace mps {
@@ -39,7 +40,8 @@ class ConjugateGradient final : public LinearSolver {
   /// E = Z^T A Z and its factorisation; false when there is no usable coarse space.
   bool setup_coarse(const CsrMatrix& a, const CoarseSpace& coarse);
   /// rc = Z^T r (over the aggregates' rows, in row order), ec = E^-1 rc; returns rc . ec. Call it from
-  /// every thread of a parallel region: it runs on two threads (see coarse_ordering.hpp).
+  /// every thread of a parallel region, after reset_in_region(barrier_): it runs on two threads (see
+  /// coarse_ordering.hpp).
   Real coarse_solve_in_region(const Real* r);
 
   SolverSettings settings_;
@@ -59,6 +61,7 @@ class ConjugateGradient final : public LinearSolver {
   std::array<Index, 3> coarse_parts_{};  ///< the halves and separator the factor keeps apart (CoarseSpace)
   std::vector<Real> separator_sum_;      ///< the halves' forward terms for the separator's rows
   std::array<Real, 3> coarse_dot_{};     ///< rc . ec over the first half, the second, the separator
+  SpinBarrier barrier_;                  ///< the barrier of the passes inside a parallel region
 };
 
 }  // namespace mps

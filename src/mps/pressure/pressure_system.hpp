@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -20,6 +21,20 @@
 
 namespace mps {
 
+/// What assign_aggregates keeps from one call to the next: the occupied cells of the last call, the frame of
+/// their keys and their nested-dissection numbering, which serve again while the same cells are occupied
+/// (five steps in six on the Lobovsky dam break), and its buffers.
+struct AggregateNumbering {
+  std::vector<long long> used;      ///< keys of the occupied cells, increasing
+  std::vector<long long> frame;     ///< lower corner, extent, axis order and separator width of the keys
+  std::vector<Index> renumber;      ///< lexicographic number of a cell -> aggregate
+  std::array<Index, 3> parts{};     ///< the dissection's parts
+  std::uint64_t signature = 0;      ///< hash of the aggregates' cells in their order
+  std::vector<long long> row_cell;  ///< buffers: Dim cell coordinates per row, the key of each row,
+  std::vector<long long> key;       ///< the number of each key (dense grid) or row (sparse grid)
+  std::vector<Index> number;
+};
+
 /// The linear system of one step and the map between its rows and the particles.
 struct PressureSystem {
   CsrMatrix matrix;                     ///< A = -(lap - alpha rho / dt^2): symmetric, positive diagonal
@@ -31,6 +46,7 @@ struct PressureSystem {
   Index n_aggregates = 0;
   std::uint64_t aggregate_signature = 0;   ///< names the set of aggregate cells (CoarseSpace::signature)
   std::array<Index, 3> aggregate_parts{};  ///< CoarseSpace::parts
+  AggregateNumbering numbering;            ///< kept by assign_aggregates
 
   Index n_unknowns() const { return matrix.n; }
   CoarseSpace coarse() const {
@@ -58,43 +74,58 @@ template <int Dim>
 void assign_aggregates(std::span<const Vec<Dim>> x, Real cell, Real coupling, PressureSystem& sys,
                        const std::array<int, Dim>& axes = natural_axis_order<Dim>()) {
   const Index rows = sys.n_unknowns();
+  AggregateNumbering& kept = sys.numbering;
   sys.aggregate_of_row.resize(rows);
   sys.n_aggregates = 0;
   sys.aggregate_signature = 0;
   sys.aggregate_parts = {};
   if (rows == 0) return;
+  // each row's cell, and the box of the cells (one part per thread)
   using Cell = std::array<long long, Dim>;
-  std::vector<Cell> row_cell(rows);
-  parallel_for(rows, [&](Index r) {
-    for (int d = 0; d < Dim; ++d)
-      row_cell[r][d] = static_cast<long long>(std::floor(x[sys.particle_of[r]][d] / cell));
+  kept.row_cell.resize(static_cast<std::size_t>(rows) * Dim);
+  long long* row_cell = kept.row_cell.data();
+  std::vector<Cell> lows(thread_count()), highs(thread_count());
+  const int parts = parallel_chunks(rows, [&](Index begin, Index end, int t) {
+    Cell lo, hi;
+    lo.fill(std::numeric_limits<long long>::max());
+    hi.fill(std::numeric_limits<long long>::lowest());
+    for (Index r = begin; r < end; ++r)
+      for (int d = 0; d < Dim; ++d) {
+        const auto c = static_cast<long long>(std::floor(x[sys.particle_of[r]][d] / cell));
+        row_cell[r * Dim + d] = c;
+        lo[d] = std::min(lo[d], c), hi[d] = std::max(hi[d], c);
+      }
+    lows[t] = lo, highs[t] = hi;
   });
-  Cell lower = row_cell[0], upper = lower;
-  for (const Cell& c : row_cell)
-    for (int d = 0; d < Dim; ++d) lower[d] = std::min(lower[d], c[d]), upper[d] = std::max(upper[d], c[d]);
+  Cell lower = lows[0], upper = highs[0];
+  for (int t = 1; t < parts; ++t)
+    for (int d = 0; d < Dim; ++d)
+      lower[d] = std::min(lower[d], lows[t][d]), upper[d] = std::max(upper[d], highs[t][d]);
   std::array<long long, Dim> stride{};
   long long total = 1;
   for (int d : axes) stride[d] = total, total *= upper[d] - lower[d] + 1;
-  std::vector<long long> key(rows);
+  kept.key.resize(rows);
+  long long* key = kept.key.data();
   parallel_for(rows, [&](Index r) {
     long long k = 0;
-    for (int d = 0; d < Dim; ++d) k += stride[d] * (row_cell[r][d] - lower[d]);
+    for (int d = 0; d < Dim; ++d) k += stride[d] * (row_cell[r * Dim + d] - lower[d]);
     key[r] = k;
   });
   // the occupied cells in increasing key order, and the lexicographic number of each row's cell
   std::vector<long long> used;
-  std::vector<Index> number;  // by key (dense grid) or by row (sparse grid)
+  std::vector<Index>& number = kept.number;  // by key (dense grid) or by row (sparse grid)
   const bool dense = total <= 16LL * rows + 1024;
   if (dense) {
     number.assign(static_cast<std::size_t>(total), -1);
-    for (long long k : key) number[k] = 0;
+    for (Index r = 0; r < rows; ++r) number[key[r]] = 0;
+    used.reserve(kept.used.size() + 64);
     for (long long k = 0; k < total; ++k)
       if (number[k] == 0) {
         number[k] = static_cast<Index>(used.size());
         used.push_back(k);
       }
   } else {  // a sparse coarse grid: number the distinct keys by sorting them
-    used = key;
+    used.assign(key, key + rows);
     std::sort(used.begin(), used.end());
     used.erase(std::unique(used.begin(), used.end()), used.end());
     number.resize(rows);
@@ -104,25 +135,36 @@ void assign_aggregates(std::span<const Vec<Dim>> x, Real cell, Real coupling, Pr
   }
   sys.n_aggregates = static_cast<Index>(used.size());
   // renumbered in nested-dissection order; rows with a pair closer than `coupling` are in cells less than
-  // ceil(coupling / cell) + 1 layers apart
-  std::vector<Cell> cells(used.size());
-  for (std::size_t a = 0; a < used.size(); ++a)
-    for (int d = 0; d < Dim; ++d) cells[a][d] = lower[d] + (used[a] / stride[d]) % (upper[d] - lower[d] + 1);
+  // ceil(coupling / cell) + 1 layers apart. The same cells in the same frame get the numbering of last time.
   const auto width = static_cast<long long>(std::ceil(coupling / cell - 1e-9));
-  const Dissection dissection = nested_dissection<Dim>(cells, width);
-  sys.aggregate_parts = {dissection.first, dissection.second, dissection.separator};
-  std::vector<Index> renumber(used.size());
-  for (std::size_t k = 0; k < used.size(); ++k) renumber[dissection.order[k]] = static_cast<Index>(k);
+  std::vector<long long> frame;
+  for (int d = 0; d < Dim; ++d) frame.insert(frame.end(), {lower[d], upper[d] - lower[d], axes[d]});
+  frame.push_back(width);
+  if (used != kept.used || frame != kept.frame) {
+    std::vector<Cell> cells(used.size());
+    for (std::size_t a = 0; a < used.size(); ++a)
+      for (int d = 0; d < Dim; ++d)
+        cells[a][d] = lower[d] + (used[a] / stride[d]) % (upper[d] - lower[d] + 1);
+    const Dissection dissection = nested_dissection<Dim>(cells, width);
+    kept.parts = {dissection.first, dissection.second, dissection.separator};
+    kept.renumber.resize(used.size());
+    for (std::size_t k = 0; k < used.size(); ++k) kept.renumber[dissection.order[k]] = static_cast<Index>(k);
+    // FNV-1a over the absolute cell coordinates of the aggregates, in their order
+    std::uint64_t h = 1469598103934665603ULL;
+    auto mix = [&](long long v) {
+      for (int b = 0; b < 8; ++b)
+        h = (h ^ ((static_cast<std::uint64_t>(v) >> (8 * b)) & 0xff)) * 1099511628211ULL;
+    };
+    for (Index a : dissection.order)
+      for (int d = Dim - 1; d >= 0; --d) mix(cells[a][d]);
+    kept.signature = h;
+    kept.used = std::move(used);
+    kept.frame = std::move(frame);
+  }
+  sys.aggregate_parts = kept.parts;
+  sys.aggregate_signature = kept.signature;
+  const Index* renumber = kept.renumber.data();
   parallel_for(rows, [&](Index r) { sys.aggregate_of_row[r] = renumber[number[dense ? key[r] : r]]; });
-  // FNV-1a over the absolute cell coordinates of the aggregates, in their order
-  std::uint64_t h = 1469598103934665603ULL;
-  auto mix = [&](long long v) {
-    for (int b = 0; b < 8; ++b)
-      h = (h ^ ((static_cast<std::uint64_t>(v) >> (8 * b)) & 0xff)) * 1099511628211ULL;
-  };
-  for (Index a : dissection.order)
-    for (int d = Dim - 1; d >= 0; --d) mix(cells[a][d]);
-  sys.aggregate_signature = h;
 }
 
 /// Coefficients of the assembled equation.
@@ -140,14 +182,30 @@ void assemble_pressure_system(Index n, const Stencil<Dim>& lap, const PressureEq
                               std::span<const Real> source, std::span<const Real> guess,
                               HasUnknown&& has_unknown, CarriesPressure&& carries_pressure_j,
                               PressureSystem& sys) {
-  // rows in particle order: the cell order of the particles keeps the matrix banded
-  sys.row_of.assign(n, -1);
-  sys.particle_of.clear();
-  for (Index i = 0; i < n; ++i)
-    if (has_unknown(i)) {
-      sys.row_of[i] = static_cast<Index>(sys.particle_of.size());
-      sys.particle_of.push_back(i);
+  // rows in particle order (the cell order of the particles keeps the matrix banded): each thread counts the
+  // unknowns of its particles, then numbers them from the count of the threads before it
+  sys.row_of.resize(n);
+  std::vector<Index> first_row(thread_count() + 1, 0);
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+    const auto [begin, end] = static_chunk(n, t, threads);
+    Index count = 0;
+    for (Index i = begin; i < end; ++i) count += has_unknown(i) ? 1 : 0;
+    first_row[t + 1] = count;
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int u = 0; u < threads; ++u) first_row[u + 1] += first_row[u];
+      sys.particle_of.resize(first_row[threads]);
     }
+    Index row = first_row[t];
+    for (Index i = begin; i < end; ++i) {
+      const bool unknown = has_unknown(i);
+      sys.row_of[i] = unknown ? row : -1;
+      if (unknown) sys.particle_of[row++] = i;
+    }
+  }
   const Index rows = static_cast<Index>(sys.particle_of.size());
   CsrMatrix& a = sys.matrix;
   a.n = rows;

@@ -226,6 +226,42 @@ TEST(CoarseOrdering, AggregatesAreTheOccupiedCellsOnDenseAndSparseGrids) {
   }
 }
 
+TEST(CoarseOrdering, ASystemThatKeepsItsNumberingGetsWhatAFreshOneGets) {
+  // one system through a sequence of point sets (the same cells again, other cells, the same cells shifted
+  // by a whole cell, a smaller set) against a fresh system for each: the kept numbering must never serve
+  // cells it was not made for
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<Real> u(0.0, 0.2);
+  const Real cell = 0.04;
+  std::vector<Vec<2>> base;
+  for (int k = 0; k < 600; ++k) base.push_back({u(rng), u(rng)});
+  const auto moved = [&](Real dx, Real dy, std::size_t count) {
+    std::vector<Vec<2>> x(base.begin(), base.begin() + static_cast<std::ptrdiff_t>(count));
+    for (auto& p : x) p += Vec<2>(dx, dy);
+    return x;
+  };
+  const std::vector<std::vector<Vec<2>>> sets{moved(0, 0, 600),    moved(0.02, 0, 600), moved(0, 0, 600),
+                                              moved(cell, 0, 600), moved(0, 0, 12),     moved(0, 0, 600)};
+  PressureSystem kept;
+  std::set<std::uint64_t> signatures;
+  for (const auto& x : sets) {
+    PressureSystem fresh;
+    for (PressureSystem* sys : {&kept, &fresh}) {
+      sys->matrix.n = static_cast<Index>(x.size());
+      sys->particle_of.resize(x.size());
+      for (Index r = 0; r < sys->matrix.n; ++r) sys->particle_of[r] = r;
+      assign_aggregates<2>(x, cell, 2 * cell, *sys);
+    }
+    EXPECT_EQ(kept.aggregate_of_row, fresh.aggregate_of_row);
+    EXPECT_EQ(kept.n_aggregates, fresh.n_aggregates);
+    EXPECT_EQ(kept.aggregate_signature, fresh.aggregate_signature);
+    EXPECT_EQ(kept.aggregate_parts, fresh.aggregate_parts);
+    signatures.insert(fresh.aggregate_signature);
+  }
+  // four different sets of cells (the one shifted by a cell has the same cells relative to its corner)
+  EXPECT_EQ(signatures.size(), 4u);
+}
+
 TEST(CoarseOrdering, NestedDissectionSeparatesTheHalvesIn2DAnd3D) {
   // a long shallow tank of 60 x 12 cells with a step in its floor, cut across its length
   std::vector<std::array<long long, 2>> tank;
