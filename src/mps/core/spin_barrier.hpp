@@ -43,7 +43,7 @@ class SpinBarrier {
   }
 
  private:
-  static constexpr long kSpinsBeforeYield = 200000;  // about 2 to 10 ms
+  static constexpr long kSpinsBeforeYield = 20000;  // about 0.2 to 1 ms, far beyond a wait between passes
   static void pause() {
 #if defined(__x86_64__) || defined(__i386__)
     _mm_pause();
