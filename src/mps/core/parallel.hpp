@@ -93,7 +93,7 @@ inline void group_by_key(std::span<const Index> key, Index n_keys, std::vector<I
   const auto n = static_cast<Index>(key.size());
   start.assign(n_keys + 1, 0);
   order.resize(key.size());
-  if (thread_count() == 1 || n < 4096) {
+  if (thread_count() == 1 || n < 4096) {  // below a few thousand items the region costs more than it saves
     for (Index k : key) ++start[k + 1];
     for (Index k = 0; k < n_keys; ++k) start[k + 1] += start[k];
     std::vector<Index> fill(start.begin(), start.end() - 1);
