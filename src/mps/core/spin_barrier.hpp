@@ -1,7 +1,8 @@
 #pragma once
 /// A barrier for the threads of one OpenMP parallel region that spins on a shared counter. The CG iteration
 /// passes six barriers; on two cores of the machines here `#pragma omp barrier` (GOMP's) costs 1.65 us and
-/// this one 0.4 us (docs/performance.md), which is 3% of the Lobovsky dam break on 2 threads.
+/// this one 0.4 us, which should save about 3% of the Lobovsky dam break on 2 threads (67 ms of 2.1 s); its
+/// solve stage measured 0.90 -> 0.86 s in interleaved runs (docs/performance.md).
 #include <omp.h>
 
 #include <atomic>
