@@ -11,6 +11,7 @@ namespace mps::app {
 struct RunOptions {
   std::vector<std::string> sets;  ///< "dotted.key=value" overrides
   int threads = 0;                ///< 0: all cores
+  bool static_split = false;      ///< equal shares in every loop instead of the measured ones
   bool quiet = false;
 };
 

@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   run->add_option("--threads", options.threads, "number of threads (default: all cores)")
       ->check(CLI::PositiveNumber);
+  run->add_flag("--static-split", options.static_split,
+                "give every thread an equal share of each loop (default: shares adapted to the threads' "
+                "measured speeds)");
   run->add_flag("--quiet", options.quiet, "print nothing but errors");
 
   auto* check = app.add_subcommand(
@@ -48,6 +51,9 @@ int main(int argc, char** argv) {
                  "moving-average window of the oscillation index [s] (default 0.2)");
   st->add_option("--threads", options.threads, "number of threads (default: all cores)")
       ->check(CLI::PositiveNumber);
+  st->add_flag("--static-split", options.static_split,
+               "give every thread an equal share of each loop (default: shares adapted to the threads' "
+               "measured speeds)");
   st->add_flag("--quiet", options.quiet, "print nothing but errors");
 
   CLI11_PARSE(app, argc, argv);

@@ -282,6 +282,7 @@ int run(const fs::path& file, const std::string& out, const RunOptions& options)
     return report_input_error(file, e);
   }
   if (options.threads > 0) set_thread_count(options.threads);
+  adaptive_shares() = !options.static_split;
   const fs::path folder = out.empty() ? fs::path("runs") / c.name : fs::path(out);
   try {
     prepare_run_folder(folder, c);

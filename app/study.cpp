@@ -98,6 +98,7 @@ int study(const fs::path& file, const std::string& out, const RunOptions& option
       combinations.push_back(std::move(c));
     }
   if (options.threads > 0) set_thread_count(options.threads);
+  adaptive_shares() = !options.static_split;
   const fs::path folder = out.empty() ? fs::path("studies") / case_name : fs::path(out);
   fs::create_directories(folder);
 

@@ -141,15 +141,24 @@ class CommandLine(unittest.TestCase):
             self.assertFalse(os.path.exists(out))
 
     def test_results_do_not_depend_on_the_thread_count(self):
+        # nor on the threads' shares of the loops: measured (the default) or equal (--static-split)
         outs = []
-        for threads in ("1", "2"):
-            out = os.path.join(self.tmp, "threads" + threads)
+        for threads, split in (("1", []), ("2", []), ("2", ["--static-split"])):
+            out = os.path.join(self.tmp, "threads" + threads + "".join(split))
             r = mps("run", DAM, "--out", out, "--quiet", "--threads", threads, "--set", "time.end=0.015",
-                    "--set", "output.snapshots=false")
+                    "--set", "output.snapshots=false", *split)
             self.assertEqual(r.returncode, 0, r.stderr)
             outs.append(mps_results.read_sensors(out))
-        for name in outs[0]:
-            self.assertEqual(outs[0][name].tolist(), outs[1][name].tolist(), name)
+            with open(os.path.join(out, "summary.json")) as f:
+                shares = json.load(f)["thread_shares"]
+            if threads == "2" and not split and shares:  # the time-weighted shares of the two threads
+                self.assertEqual(len(shares), 2)
+                self.assertAlmostEqual(sum(shares), 1.0, places=9)
+            if split:
+                self.assertEqual(shares, [], "static shares are not measured")
+        for other in outs[1:]:
+            for name in outs[0]:
+                self.assertEqual(outs[0][name].tolist(), other[name].tolist(), name)
 
     def test_solvers_agree_to_their_tolerance(self):
         # The three solvers stop at the same relative residual (1e-8); the pressure they return can differ by

@@ -1,6 +1,7 @@
 add_executable(mps_unit_tests
   core/particle_set_test.cpp
   core/parallel_test.cpp
+  core/load_balance_test.cpp
   neighbors/neighbors_test.cpp
   operators/operators_test.cpp
   pressure/pressure_test.cpp

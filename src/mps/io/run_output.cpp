@@ -91,6 +91,8 @@ void write_summary(const std::filesystem::path& path, const RunSummary& s) {
   toml::table stages;
   for (int k = 0; k < static_cast<int>(Stage::count); ++k)
     stages.insert(std::string(to_string(static_cast<Stage>(k))), r.stages.seconds(static_cast<Stage>(k)));
+  toml::array shares;
+  for (double share : r.thread_shares) shares.push_back(share);
   toml::table radii;
   for (const auto& radius : s.radii)
     radii.insert(
@@ -108,6 +110,7 @@ void write_summary(const std::filesystem::path& path, const RunSummary& s) {
       {"scheme", s.scheme},
       {"git_commit", s.git_commit},
       {"threads", s.threads},
+      {"thread_shares", shares},
       {"particles", toml::table{{"fluid", s.fluid},
                                 {"wall", s.wall},
                                 {"dummy", s.dummy},

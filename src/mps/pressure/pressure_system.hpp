@@ -186,12 +186,17 @@ void assemble_pressure_system(Index n, const Stencil<Dim>& lap, const PressureEq
   // unknowns of its particles, then numbers them from the count of the threads before it
   sys.row_of.resize(n);
   std::vector<Index> first_row(thread_count() + 1, 0);
+  static LoadBalance balance;  // of the particles (both passes over them), timed in the first
+  balance.prepare(thread_count());
 #pragma omp parallel
   {
     const int t = omp_get_thread_num(), threads = omp_get_num_threads();
-    const auto [begin, end] = static_chunk(n, t, threads);
+    const auto [begin, end] = balance.chunk(n, t, threads);
     Index count = 0;
-    for (Index i = begin; i < end; ++i) count += has_unknown(i) ? 1 : 0;
+    {
+      BusyTimer timer(balance, t, threads > 1);
+      for (Index i = begin; i < end; ++i) count += has_unknown(i) ? 1 : 0;
+    }
     first_row[t + 1] = count;
 #pragma omp barrier
 #pragma omp single

@@ -75,11 +75,12 @@ Real measure(const Sensor<Dim>& sensor, const ParticleSet<Dim>& p, Real l0) {
   return std::visit(
       detail::Overloaded{
           [&](const PressureProbe<Dim>& probe) -> Real {
-            Real sum = 0;
-            Index count = 0;
-#pragma omp parallel for schedule(static) reduction(+ : sum, count)
-            for (Index i = 0; i < n; ++i)
-              if (carries_pressure(p.kind[i]) && probe.contains(p.position[i])) sum += p.pressure[i], ++count;
+            const auto inside = [&](Index i) {
+              return carries_pressure(p.kind[i]) && probe.contains(p.position[i]);
+            };
+            const Index count = parallel_sum<Index>(n, [&](Index i) -> Index { return inside(i) ? 1 : 0; });
+            const Real sum =
+                ordered_sum<Real>(n, [&](Index i) { return inside(i) ? p.pressure[i] : Real(0); });
             return count > 0 ? sum / count : 0;
           },
           [&](const WaterLevelGauge<Dim>& gauge) -> Real {
@@ -109,11 +110,10 @@ Real measure(const Sensor<Dim>& sensor, const ParticleSet<Dim>& p, Real l0) {
               return std::sqrt(parallel_max<Real>(n, Real(0), [&](Index i) {
                 return p.kind[i] == ParticleKind::fluid ? p.velocity[i].squaredNorm() : Real(0);
               }));
-            Real sum = 0;
-            Index count = 0;
-#pragma omp parallel for schedule(static) reduction(+ : sum, count)
-            for (Index i = 0; i < n; ++i)
-              if (p.kind[i] == ParticleKind::fluid) sum += p.velocity[i].squaredNorm(), ++count;
+            const auto fluid = [&](Index i) { return p.kind[i] == ParticleKind::fluid; };
+            const Index count = parallel_sum<Index>(n, [&](Index i) -> Index { return fluid(i) ? 1 : 0; });
+            const Real sum = ordered_sum<Real>(
+                n, [&](Index i) { return fluid(i) ? p.velocity[i].squaredNorm() : Real(0); });
             return count > 0 ? std::sqrt(sum / count) : 0;
           },
       },

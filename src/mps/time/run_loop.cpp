@@ -39,6 +39,8 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
                          RunObserver<Dim>& observer, const std::atomic<bool>* stop) {
   RunResult result;
   result.particles = particles.size();
+  // the loops' shares carry over from run to run; what they came to is reported per run (load_balance.hpp)
+  balance_report().reset();
   SemiImplicitStep<Dim> step(settings.step);
   step.initialize(particles);
 
@@ -157,6 +159,7 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   result.mean_coarse_aggregates = coarse_aggregates / std::max<Index>(1, result.coarse_solves);
   result.mean_surface_particles = surface / solved;
   result.mean_gradient_fallbacks = fallbacks / solved;
+  result.thread_shares = balance_report().mean_shares();
   // the last state is always in the snapshots (the failing one too, to see what went wrong)
   const bool last_written =
       result.status == "completed" && settings.time.output_interval > 0 && result.snapshots > 0 &&

@@ -5,6 +5,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "mps/core/particle_set.hpp"
 #include "mps/core/stage_timer.hpp"
@@ -51,6 +52,7 @@ struct RunResult {
   long long collisions = 0;
   double mean_gradient_fallbacks = 0;
   Index max_gradient_fallbacks = 0;
+  std::vector<double> thread_shares;  ///< each thread's share of the particle loops, averaged over the steps
 };
 
 /// Receives what a run produces. Every method has a default that does nothing.
