@@ -113,8 +113,9 @@ class LoadBalance {
   /// Between regions: each share moves a third of the way towards the thread's measured speed (the fraction
   /// of the work it had over its busy seconds) over the sum of all speeds, once the threads have been timed
   /// for at least `kMinSeconds` together. `work` is each thread's fraction of the work where it differs from
-  /// its share (a loop cut into a few blocks); by default the shares. No share falls below `kMinShare` of the
-  /// equal share. At the shares' fixed point every thread has the same busy time.
+  /// its share (a loop cut into a few blocks); by default the shares. A thread that had no timed work shows
+  /// no speed, and the shares then move towards equal ones. No share falls below `kMinShare` of the equal
+  /// share. At the shares' fixed point every thread has the same busy time.
   void update(const std::vector<double>* work = nullptr) {
     const int n = threads();
     if (n < 2 || !adaptive_shares()) return;
@@ -124,11 +125,14 @@ class LoadBalance {
     const std::vector<double>& done = work != nullptr && static_cast<int>(work->size()) == n ? *work : share_;
     std::vector<double> speed(n);
     double speeds = 0;
+    bool measured = true;
     for (int t = 0; t < n; ++t) {
-      if (busy_[t].seconds <= 0 || done[t] <= 0) return;  // a thread without timed work: nothing to go by
-      speed[t] = done[t] / busy_[t].seconds;
+      measured = measured && busy_[t].seconds > 0 && done[t] > 0;
+      speed[t] = measured ? done[t] / busy_[t].seconds : 0;
       speeds += speed[t];
     }
+    if (!measured)  // a thread without timed work shows no speed: move towards equal shares
+      std::fill(speed.begin(), speed.end(), 1.0), speeds = n;
     balance_report().add(done, total);
     // the mixed shares add up to one; where one falls below the least share, all are pulled towards the
     // equal share just enough to lift it there

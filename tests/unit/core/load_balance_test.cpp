@@ -63,13 +63,16 @@ TEST(LoadBalance, TooLittleTimedWorkLeavesTheSharesAlone) {
   balance.update();
   EXPECT_EQ(balance.updates(), 0);
   EXPECT_EQ(balance.shares()[0], 0.5);
-  // a thread with no timed work gives nothing to go by
+  // a thread with no timed work shows no speed: the shares move towards equal ones
   balance.reset(2);
+  feed(balance, {1.0, 3.0}, 40);
   balance.record(0, 1.0);
   balance.update();
-  EXPECT_EQ(balance.updates(), 0);
-  // with --static-split the shares stay equal
+  EXPECT_EQ(balance.updates(), 41);
+  EXPECT_NEAR(balance.shares()[0], 0.25 + (0.5 - 0.25) / 3, 1e-6);
+  // with --static-split the shares go back to equal at the next run of the loop, and stay there
   mps::adaptive_shares() = false;
+  balance.prepare(2);
   feed(balance, {1.0, 3.0}, 10);
   mps::adaptive_shares() = true;
   EXPECT_EQ(balance.updates(), 0);
