@@ -180,6 +180,14 @@ void print_case_facts(const Case& c) {
       "courant     flow: sqrt(2 g H) dt / l0 = {:.3g} (H = {:.4g} m, sqrt(2 g H) = {:.3g} m/s); "
       "propagation: c_s dt / l0 = {:.3g}, delta_t = {:.4g} s\n",
       speed * dt / s.spacing, height, speed, courant, delta_t);
+  // a particle at the free-fall speed of the water's height crossing a particle spacing in one step: every
+  // scheme lost its column within 12 to 80 steps on the dam break at 1.3 (docs/validation.md)
+  if (speed * dt > s.spacing)
+    fmt::print(
+        "warning     the flow Courant number is above 1: the fastest particles would cross more than l0 in "
+        "one "
+        "step, and such runs fail; dt <= {:.2g} s keeps it at 0.5\n",
+        0.5 * s.spacing / speed);
   fmt::print("sensors     {}\n", c.run.sensors.size());
 }
 

@@ -33,6 +33,11 @@ class CommandLine(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         for words in ("3200 fluid", "402 wall", "816 dummy", "n0 = 6.5397", "lambda = 3.7071", "courant", "O-PND", "delta_t"):
             self.assertIn(words, r.stdout)
+        self.assertNotIn("warning", r.stdout)
+        # a time step at which the fastest particles would cross l0 in one step is flagged before anything runs
+        r = mps("check", DAM, "--set", "time.dt=2e-3")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("flow Courant number is above 1", r.stdout)
 
     def test_bad_input_names_the_key_and_creates_nothing(self):
         out = os.path.join(self.tmp, "never")
