@@ -185,8 +185,7 @@ void print_case_facts(const Case& c) {
   if (speed * dt > s.spacing)
     fmt::print(
         "warning     the flow Courant number is above 1: the fastest particles would cross more than l0 in "
-        "one "
-        "step, and such runs fail; dt <= {:.2g} s keeps it at 0.5\n",
+        "one step, and such runs fail; dt <= {:.2g} s keeps it at 0.5\n",
         0.5 * s.spacing / speed);
   fmt::print("sensors     {}\n", c.run.sensors.size());
 }

@@ -52,7 +52,9 @@ struct RunResult {
   long long collisions = 0;
   double mean_gradient_fallbacks = 0;
   Index max_gradient_fallbacks = 0;
-  std::vector<double> thread_shares;  ///< each thread's share of the particle loops, averaged over the steps
+  /// each thread's share of the timed particle-loop work, weighted by time (empty on one thread or with equal
+  /// shares)
+  std::vector<double> thread_shares;
 };
 
 /// Receives what a run produces. Every method has a default that does nothing.
