@@ -258,6 +258,13 @@ void print_run_report(const RunSummary& s, const fs::path& folder, bool quiet) {
                          100 * sec / std::max(r.stages.total(), 1e-300));
   }
   fmt::print("time split  {}\n", split);
+  if (!r.thread_shares.empty()) {
+    std::string shares;
+    for (double share : r.thread_shares)
+      shares += fmt::format("{}{:.3f}", shares.empty() ? "" : " / ", share);
+    fmt::print("threads     {}, their shares of the particle loops (measured speeds): {}\n", s.threads,
+               shares);
+  }
   if (s.peak_memory_bytes > 0)
     fmt::print("memory      {:.1f} MB peak, {:.0f} B per particle\n", 1e-6 * s.peak_memory_bytes,
                static_cast<double>(s.peak_memory_bytes) / std::max<Index>(particles, 1));
