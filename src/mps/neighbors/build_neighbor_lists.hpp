@@ -60,14 +60,8 @@ void build_nested_lists(const CellList<Dim>& cells, std::span<const Vec<Dim>> x,
   resize_for_overwrite(list.index, static_cast<std::size_t>(list.offset[n]));
   // second sweep: each candidate is written at every level's next free place of a per-thread row buffer,
   // and that place advances for the level it belongs to; the buffer is then copied into the row
-  static LoadBalance balance;
-  balance.prepare(thread_count());
-#pragma omp parallel
-  {
+  parallel_chunks(n, [&](Index begin, Index end, int) {
     std::vector<Index> buffer;
-    const int t = omp_get_thread_num(), threads = omp_get_num_threads();
-    const auto [begin, end] = balance.chunk(n, t, threads);
-    BusyTimer timer(balance, t, threads > 1);
     for (Index i = begin; i < end; ++i) {
       std::array<Index, Levels + 1> start{};
       start[0] = list.offset[i];
@@ -100,7 +94,7 @@ void build_nested_lists(const CellList<Dim>& cells, std::span<const Vec<Dim>> x,
         if (sort_rows) insertion_sort(to, to + (start[l + 1] - start[l]));
       }
     }
-  }
+  });
 }
 
 }  // namespace detail
