@@ -17,7 +17,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -26,30 +25,27 @@
 namespace mps {
 
 /// What the loops' shares came to over a run: each thread's share of the timed loop work, weighted by time.
+/// Like the shares, it is changed from serial code only.
 class BalanceReport {
  public:
   void reset() {
-    const std::lock_guard lock(mutex_);
     weighted_.clear();
     seconds_ = 0;
   }
   /// A loop's shares were in force for `seconds` of its threads' busy time.
   void add(const std::vector<double>& shares, double seconds) {
-    const std::lock_guard lock(mutex_);
     if (weighted_.size() != shares.size()) weighted_.assign(shares.size(), 0.0), seconds_ = 0;
     for (std::size_t t = 0; t < shares.size(); ++t) weighted_[t] += shares[t] * seconds;
     seconds_ += seconds;
   }
   /// The time-weighted mean shares (empty before any loop was balanced).
   std::vector<double> mean_shares() const {
-    const std::lock_guard lock(mutex_);
     std::vector<double> mean(weighted_);
     for (double& s : mean) s /= seconds_ > 0 ? seconds_ : 1;
     return mean;
   }
 
  private:
-  mutable std::mutex mutex_;
   std::vector<double> weighted_;
   double seconds_ = 0;
 };

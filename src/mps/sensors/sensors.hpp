@@ -66,6 +66,16 @@ struct Overloaded : F... {
 };
 template <class... F>
 Overloaded(F...) -> Overloaded<F...>;
+/// A sum and a count, added together in one `ordered_sum` pass.
+struct SumCount {
+  Real sum = 0;
+  Index count = 0;
+  SumCount& operator+=(const SumCount& o) {
+    sum += o.sum;
+    count += o.count;
+    return *this;
+  }
+};
 }  // namespace detail
 
 /// The reading of one sensor for the active particles of `p`; `l0` is the particle spacing [m].
@@ -75,13 +85,12 @@ Real measure(const Sensor<Dim>& sensor, const ParticleSet<Dim>& p, Real l0) {
   return std::visit(
       detail::Overloaded{
           [&](const PressureProbe<Dim>& probe) -> Real {
-            const auto inside = [&](Index i) {
-              return carries_pressure(p.kind[i]) && probe.contains(p.position[i]);
-            };
-            const Index count = parallel_sum<Index>(n, [&](Index i) -> Index { return inside(i) ? 1 : 0; });
-            const Real sum =
-                ordered_sum<Real>(n, [&](Index i) { return inside(i) ? p.pressure[i] : Real(0); });
-            return count > 0 ? sum / count : 0;
+            const auto s = ordered_sum<detail::SumCount>(n, [&](Index i) {
+              return carries_pressure(p.kind[i]) && probe.contains(p.position[i])
+                         ? detail::SumCount{p.pressure[i], 1}
+                         : detail::SumCount{};
+            });
+            return s.count > 0 ? s.sum / s.count : 0;
           },
           [&](const WaterLevelGauge<Dim>& gauge) -> Real {
             std::vector<Real> heights;
@@ -110,11 +119,11 @@ Real measure(const Sensor<Dim>& sensor, const ParticleSet<Dim>& p, Real l0) {
               return std::sqrt(parallel_max<Real>(n, Real(0), [&](Index i) {
                 return p.kind[i] == ParticleKind::fluid ? p.velocity[i].squaredNorm() : Real(0);
               }));
-            const auto fluid = [&](Index i) { return p.kind[i] == ParticleKind::fluid; };
-            const Index count = parallel_sum<Index>(n, [&](Index i) -> Index { return fluid(i) ? 1 : 0; });
-            const Real sum = ordered_sum<Real>(
-                n, [&](Index i) { return fluid(i) ? p.velocity[i].squaredNorm() : Real(0); });
-            return count > 0 ? std::sqrt(sum / count) : 0;
+            const auto s = ordered_sum<detail::SumCount>(n, [&](Index i) {
+              return p.kind[i] == ParticleKind::fluid ? detail::SumCount{p.velocity[i].squaredNorm(), 1}
+                                                      : detail::SumCount{};
+            });
+            return s.count > 0 ? std::sqrt(s.sum / s.count) : 0;
           },
       },
       sensor.kind);
