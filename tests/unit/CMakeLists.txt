@@ -7,7 +7,6 @@ add_executable(mps_unit_tests
   pressure/pressure_test.cpp
   pressure/free_surface_test.cpp
   io/case_reader_test.cpp
-  sensors/time_series_test.cpp
-  time/renumbering_test.cpp)
+  sensors/time_series_test.cpp)
 target_link_libraries(mps_unit_tests PRIVATE mps_lib GTest::gtest_main)
 gtest_discover_tests(mps_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -12,15 +12,6 @@
 
 namespace mps {
 
-/// values[k] = old values[order[k]] for k < order.size() (the rest unchanged): the renumbering of a
-/// per-particle array.
-template <class T>
-void permute_values(std::vector<T>& values, std::span<const Index> order) {
-  std::vector<T> reordered(order.size());
-  parallel_for(static_cast<Index>(order.size()), [&](Index i) { reordered[i] = values[order[i]]; });
-  parallel_for(static_cast<Index>(order.size()), [&](Index i) { values[i] = reordered[i]; });
-}
-
 /// The state of every particle of a run, one array per quantity (structure of arrays).
 ///
 /// Particles [0, n_active()) take part in the simulation; particles that left the domain are moved behind
@@ -81,14 +72,14 @@ class ParticleSet {
   /// n_active)).
   void permute_active(std::span<const Index> order) {
     assert(static_cast<Index>(order.size()) == n_active_);
-    permute_values(position, order);
-    permute_values(velocity, order);
-    permute_values(pressure, order);
-    permute_values(number_density, order);
-    permute_values(kind, order);
-    permute_values(free_surface, order);
-    permute_values(id, order);
-    permute_values(group, order);
+    permute(position, order);
+    permute(velocity, order);
+    permute(pressure, order);
+    permute(number_density, order);
+    permute(kind, order);
+    permute(free_surface, order);
+    permute(id, order);
+    permute(group, order);
   }
 
   /// Moves the active particles for which `leaves(i)` holds behind the active range; returns how many left.
@@ -116,6 +107,13 @@ class ParticleSet {
   }
 
  private:
+  template <class T>
+  static void permute(std::vector<T>& values, std::span<const Index> order) {
+    std::vector<T> reordered(order.size());
+    parallel_for(static_cast<Index>(order.size()), [&](Index i) { reordered[i] = values[order[i]]; });
+    parallel_for(static_cast<Index>(order.size()), [&](Index i) { values[i] = reordered[i]; });
+  }
+
   Index n_active_ = 0;
 };
 

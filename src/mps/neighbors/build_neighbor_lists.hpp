@@ -17,24 +17,21 @@ namespace detail {
 
 /// Sorts [first, last) in increasing order; linear in the length plus the number of inversions, so fast on
 /// the nearly sorted segments of a list rebuilt before the particles are renumbered (the cells are visited
-/// in the order of the last renumbering). Returns the number of inversions (the entries it moved).
-inline long long insertion_sort(Index* first, Index* last) {
-  long long moves = 0;
+/// in the order of the last renumbering).
+inline void insertion_sort(Index* first, Index* last) {
   for (Index* i = first + (first != last); i < last; ++i) {
     const Index v = *i;
     Index* j = i;
     for (; j > first && *(j - 1) > v; --j) *j = *(j - 1);
-    moves += i - j;
     *j = v;
   }
-  return moves;
 }
 
 /// The two sweeps for a compile-time number of radii, so that the per-level counters and write pointers live
 /// in registers: every candidate updates all of them without a branch.
 template <int Levels, int Dim, class RowFilter>
-long long build_nested_lists(const CellList<Dim>& cells, std::span<const Vec<Dim>> x, RowFilter&& has_row,
-                             NeighborList& list, bool sort_rows) {
+void build_nested_lists(const CellList<Dim>& cells, std::span<const Vec<Dim>> x, RowFilter&& has_row,
+                        NeighborList& list, bool sort_rows) {
   const Index n = static_cast<Index>(x.size());
   const int reach = static_cast<int>(std::ceil(list.radius.back() / cells.cell_size() - 1e-12));
   std::array<Real, Levels> radius2{};
@@ -63,10 +60,8 @@ long long build_nested_lists(const CellList<Dim>& cells, std::span<const Vec<Dim
   resize_for_overwrite(list.index, static_cast<std::size_t>(list.offset[n]));
   // second sweep: each candidate is written at every level's next free place of a per-thread row buffer,
   // and that place advances for the level it belongs to; the buffer is then copied into the row
-  std::vector<long long> moves(thread_count(), 0);
-  parallel_chunks(n, [&](Index begin, Index end, int t) {
+  parallel_chunks(n, [&](Index begin, Index end, int) {
     std::vector<Index> buffer;
-    long long moved = 0;  // written to moves[t] once: the threads' counters share a cache line
     for (Index i = begin; i < end; ++i) {
       std::array<Index, Levels + 1> start{};
       start[0] = list.offset[i];
@@ -96,14 +91,10 @@ long long build_nested_lists(const CellList<Dim>& cells, std::span<const Vec<Dim
         const Index* from = buffer.data() + (start[l] - start[0]) + l;
         Index* to = list.index.data() + start[l];
         std::copy(from, from + (start[l + 1] - start[l]), to);
-        if (sort_rows) moved += insertion_sort(to, to + (start[l + 1] - start[l]));
+        if (sort_rows) insertion_sort(to, to + (start[l + 1] - start[l]));
       }
     }
-    moves[t] += moved;
   });
-  long long total = 0;
-  for (long long m : moves) total += m;
-  return total;
 }
 
 }  // namespace detail
@@ -113,11 +104,9 @@ long long build_nested_lists(const CellList<Dim>& cells, std::span<const Vec<Dim
 /// second writes them in place, so that no list is ever held twice (it is the largest array of a run).
 /// Candidates are tested with the strict test |r_ij|^2 < radius^2. Each segment of a row comes out in
 /// increasing index order when the points were renumbered in cell order; pass `sort_rows` otherwise.
-/// Returns how many entries the sort of the rows moved (their inversions; 0 without `sort_rows`): how far
-/// the particle order has drifted from the cell order.
 template <int Dim, class RowFilter>
-long long build_neighbor_lists(const CellList<Dim>& cells, std::span<const Vec<Dim>> x, RowFilter&& has_row,
-                               NeighborList& list, bool sort_rows) {
+void build_neighbor_lists(const CellList<Dim>& cells, std::span<const Vec<Dim>> x, RowFilter&& has_row,
+                          NeighborList& list, bool sort_rows) {
   switch (list.radius.size()) {
     case 1:
       return detail::build_nested_lists<1>(cells, x, has_row, list, sort_rows);

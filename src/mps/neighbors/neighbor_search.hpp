@@ -4,7 +4,6 @@
 /// next rebuild.
 #include <algorithm>
 #include <cmath>
-#include <span>
 #include <stdexcept>
 #include <vector>
 
@@ -23,11 +22,6 @@ struct NeighborSettings {
   /// Side of the cells [m] by which the particles are sorted, renumbered and searched; 0 for a third of the
   /// largest search radius in 2D and a half in 3D. Runs pass the particle spacing in 2D (see update()).
   Real cell = 0;
-};
-
-/// The default of NeighborSearch::update: no arrays of the caller's to renumber.
-struct IgnoreRenumbering {
-  void operator()(std::span<const Index>) const {}
 };
 
 template <int Dim>
@@ -53,31 +47,25 @@ class NeighborSearch {
 
   /// Makes the lists valid at the current positions. Rebuilds when a particle has moved more than skin / 2
   /// since the last build (or when forced, or when the active set changed); a rebuild with `allow_reorder`
-  /// first renumbers the particles in cell order, so that neighbours sit close in memory, and then calls
-  /// on_renumber(order) (new index k = old index order[k]) for the caller's own per-particle arrays.
-  /// Returns true if it rebuilt.
-  template <class OnRenumber = IgnoreRenumbering>
-  bool update(ParticleSet<Dim>& p, bool allow_reorder, bool force = false, OnRenumber&& on_renumber = {}) {
+  /// first renumbers the particles in cell order, so that neighbours sit close in memory. Returns true if it
+  /// rebuilt.
+  bool update(ParticleSet<Dim>& p, bool allow_reorder, bool force = false) {
     const Index n = p.n_active();
     if (!force && n == static_cast<Index>(reference_.size()) && !moved_beyond_skin(p)) return false;
     std::span<const Vec<Dim>> x(p.position.data(), static_cast<std::size_t>(n));
     // Cells of the given side, else a third of the largest radius in 2D (the 7 x 7 cells around a particle
     // hold 40% fewer candidates than 3 x 3 cells of the full radius, and the sweeps ran 2.8 times faster) and
     // a half in 3D (not yet measured). Runs in 2D use cells of the particle spacing, about one particle
-    // each: with cells of a third of 4.4 l0 (two particles each, side by side in no fixed order) the
-    // particle loops over a freshly renumbered dam break ran 14% slower than over the same particles in
-    // cells of l0, and the whole case 6% (docs/performance.md).
+    // each: renumbered by cells of a third of 4.4 l0, the particle loops over a dam break ran 12% slower
+    // than renumbered by cells of l0 (why is not known), and the whole case 6% (docs/performance.md).
     cells_.build(x, settings_.cell > 0 ? settings_.cell : list_.radius.back() / (Dim == 2 ? 3 : 2));
     if (allow_reorder) {
       p.permute_active(cells_.sorted());
-      on_renumber(cells_.sorted());
       cells_.renumber_in_sorted_order();
-      ++n_renumberings_;
     }
     const auto* kind = p.kind.data();
-    const long long moved = build_neighbor_lists<Dim>(
+    build_neighbor_lists<Dim>(
         cells_, x, [kind](Index i) { return kind[i] != ParticleKind::dummy; }, list_, !allow_reorder);
-    drift_ = list_.index.empty() ? 0 : static_cast<Real>(moved) / static_cast<Real>(list_.index.size());
     reference_.resize(n);
     parallel_for(n, [&](Index i) { reference_[i] = p.position[i]; });
     ++n_builds_;
@@ -88,12 +76,6 @@ class NeighborSearch {
   const CellList<Dim>& cells() const { return cells_; }
   /// How many times the lists were built.
   Index n_builds() const { return n_builds_; }
-  /// How many of them renumbered the particles.
-  Index n_renumberings() const { return n_renumberings_; }
-  /// How far the particle order had drifted from the cell order at the last build: the entries the sort of
-  /// the rows moved per list entry (0 after a renumbering). It grows by about 0.005 per rebuild on the dam
-  /// break, to 3 after 800 rebuilds without renumbering.
-  Real drift() const { return drift_; }
   /// Largest displacement a particle may have made since the last build before a query needs that margin [m].
   Real drift_allowance() const { return settings_.skin / 2; }
 
@@ -110,8 +92,7 @@ class NeighborSearch {
   NeighborList list_;
   CellList<Dim> cells_;
   std::vector<Vec<Dim>> reference_;
-  Index n_builds_ = 0, n_renumberings_ = 0;
-  Real drift_ = 0;
+  Index n_builds_ = 0;
 };
 
 }  // namespace mps

@@ -53,9 +53,9 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
   const Index builds_before = search_.n_builds();
   auto t = StageTimer::Clock::now();
 
-  // 0. Neighbour lists valid at r^t (particles renumbered in cell order whenever they are rebuilt); n^t
-  // for DF terms
-  if (search_.update(p, true)) renumbered_ = true;
+  // 0. Neighbour lists valid at r^t (particles renumbered in cell order when they are rebuilt); n^t for DF
+  // terms
+  search_.update(p, true);
   if (source_term_.uses_start_density) {
     const auto s = stencil(p, settings_.radii.number_density);
     start_density_.resize(p.n_active());
@@ -66,21 +66,7 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
   // 1. Prediction: u* = u + dt (nu <lap u> + g), r* = r + dt u*
   predict(p, forcing);
   t = timer.add(Stage::prediction, t);
-  // Lists valid at r*; a rebuild here renumbers too (with n^t) once the order has drifted from the cell order
-  // (StepSettings::renumber_drift, renumber_bandwidth_growth): never renumbering here, a 2 000-step dam break
-  // fell to 2 product blocks and list sorts moving 3 entries per entry; renumbering at every rebuild made
-  // the 400-step benchmark 10% slower, a fresh cell order of drifted particles being slower to gather from
-  // than their drifted first order (docs/performance.md)
-  const bool reorder =
-      search_.drift() > settings_.renumber_drift ||
-      static_cast<Real>(system_.matrix.bandwidth) >
-          settings_.renumber_bandwidth_growth * static_cast<Real>(bandwidth_after_renumbering_);
-  if (search_.update(p, reorder, false,
-                     [&](std::span<const Index> order) {
-                       if (start_density_.size() == order.size()) permute_values(start_density_, order);
-                     }) &&
-      reorder)
-    renumbered_ = true;
+  search_.update(p, false);
   t = timer.add(Stage::neighbor_search, t);
 
   // 2. Number density n* at r*, free-surface flags
@@ -100,10 +86,6 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
     assign_aggregates<Dim>(lap.x, settings_.solver.coarse_cell * settings_.spacing,
                            settings_.radii.laplacian * settings_.spacing, system_,
                            search_.cells().axis_order());
-  if (renumbered_) {
-    bandwidth_after_renumbering_ = system_.matrix.bandwidth;
-    renumbered_ = false;
-  }
   report.unknowns = system_.n_unknowns();
   t = timer.add(Stage::ppe_assembly, t);
   report.solve = solve_pressure(p);

@@ -53,8 +53,6 @@ class SemiImplicitStep {
   std::vector<Real> start_density_;  // n^t of the divergence-free terms
   std::vector<Real> source_;
   std::vector<Vec<Dim>> scratch_vectors_;
-  bool renumbered_ = true;                 // since the last assembly
-  Index bandwidth_after_renumbering_ = 0;  // of the first matrix after the last renumbering
 };
 
 extern template class SemiImplicitStep<2>;

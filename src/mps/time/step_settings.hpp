@@ -31,13 +31,6 @@ struct StepSettings {
   FreeSurfaceSettings free_surface;
   CollisionSettings collision;
   Real neighbor_skin = 0.4;  ///< Verlet skin of the neighbour lists, in units of l0
-  /// A list rebuild after the prediction renumbers the particles once the order has drifted from the cell
-  /// order: when the sort of the last rebuild's rows moved more than `renumber_drift` entries per list entry
-  /// (NeighborSearch::drift), or the matrix bandwidth grew beyond `renumber_bandwidth_growth` times its value
-  /// after the last renumbering (docs/architecture.md, "Cell order"). Not case keys: 0 and 0 renumber at
-  /// every rebuild, infinities never after the prediction.
-  Real renumber_drift = 0.5;
-  Real renumber_bandwidth_growth = 3;
 };
 
 /// What the run loop may change from one step to the next (the settling phase).

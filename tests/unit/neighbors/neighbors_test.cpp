@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <random>
 #include <set>
-#include <span>
 #include <vector>
 
 #include "../lattice.hpp"
@@ -115,38 +114,6 @@ TEST(NeighborSearch, CellsOfTheSpacingMatchBruteForce2D) {
   expect_sorted_segments(search, 0.021, 0.04, p.size());
   EXPECT_EQ(listed_pairs(p, search.list(0.04), 0.04), brute_pairs(p, 0.04));
   EXPECT_EQ(listed_pairs(p, search.list(0.021), 0.021), brute_pairs(p, 0.021));
-}
-
-TEST(NeighborSearch, RenumberingHookGetsTheOrderAndDriftMeasuresDisorder) {
-  auto p = random_particles<2>(2000, 1.0, 4);
-  NeighborSearch<2> search({0.02, 0.05}, {0.005});
-  // a caller's per-particle array (here the ids) follows the particles through the hook
-  std::vector<Real> mine(p.size());
-  for (Index i = 0; i < p.size(); ++i) mine[i] = p.id[i];
-  int calls = 0;
-  search.update(p, true, true, [&](std::span<const Index> order) {
-    ++calls;
-    permute_values(mine, order);
-  });
-  EXPECT_EQ(calls, 1);
-  EXPECT_EQ(search.n_renumberings(), 1);
-  for (Index i = 0; i < p.size(); ++i) EXPECT_EQ(mine[i], p.id[i]);
-  EXPECT_EQ(search.drift(), 0);
-  // rebuilt without renumbering while the particles are still in cell order: nothing to sort
-  search.update(p, false, true, [&](std::span<const Index>) { ++calls; });
-  EXPECT_EQ(calls, 1);
-  EXPECT_EQ(search.drift(), 0);
-  // moved about (by several cells) and rebuilt without renumbering: the sorts move entries
-  std::mt19937 rng(2);
-  std::uniform_real_distribution<Real> u(-0.03, 0.03);
-  for (Index i = 0; i < p.size(); ++i) p.position[i] += Vec<2>(u(rng), u(rng));
-  search.update(p, false, true);
-  EXPECT_GT(search.drift(), 0.1);
-  EXPECT_EQ(search.n_renumberings(), 1);
-  expect_sorted_segments(search, 0.02, 0.05, p.size());
-  // and a renumbering puts it back to 0
-  search.update(p, true, true);
-  EXPECT_EQ(search.drift(), 0);
 }
 
 TEST(NeighborSearch, MatchesBruteForce3D) {
