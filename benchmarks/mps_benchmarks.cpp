@@ -85,7 +85,7 @@ void set_counters(benchmark::State& state, const Tank& t) {
 
 void neighbor_search(benchmark::State& state) {
   auto& t = tank(state.range(0));
-  NeighborSearch<2> search({2.1 * l0, 4.0 * l0}, {0.4 * l0, l0});  // the settings of a run
+  NeighborSearch<2> search({2.1 * l0, 4.0 * l0}, {0.4 * l0});
   auto p = t.p;  // renumbered in cell order by each build, as in a run
   for (auto _ : state) search.update(p, true, true);
   set_counters(state, t);

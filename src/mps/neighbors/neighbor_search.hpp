@@ -19,9 +19,6 @@ namespace mps {
 struct NeighborSettings {
   Real skin =
       0;  ///< extra search distance [m]; lists stay valid while every particle moves less than skin / 2
-  /// Side of the cells [m] by which the particles are sorted, renumbered and searched; 0 for a third of the
-  /// largest search radius in 2D and a half in 3D. Runs pass the particle spacing in 2D (see update()).
-  Real cell = 0;
 };
 
 template <int Dim>
@@ -53,12 +50,11 @@ class NeighborSearch {
     const Index n = p.n_active();
     if (!force && n == static_cast<Index>(reference_.size()) && !moved_beyond_skin(p)) return false;
     std::span<const Vec<Dim>> x(p.position.data(), static_cast<std::size_t>(n));
-    // Cells of the given side, else a third of the largest radius in 2D (the 7 x 7 cells around a particle
-    // hold 40% fewer candidates than 3 x 3 cells of the full radius, and the sweeps ran 2.8 times faster) and
-    // a half in 3D (not yet measured). Runs in 2D use cells of the particle spacing, about one particle
-    // each: renumbered by cells of a third of 4.4 l0, the particle loops over a dam break ran 12% slower
-    // than renumbered by cells of l0 (why is not known), and the whole case 6% (docs/performance.md).
-    cells_.build(x, settings_.cell > 0 ? settings_.cell : list_.radius.back() / (Dim == 2 ? 3 : 2));
+    // cells of a third of the largest radius in 2D: the 7 x 7 cells around a particle hold 40% fewer
+    // candidates than 3 x 3 cells of the full radius, and the sweeps ran 2.8 times faster
+    // (docs/performance.md); a half in 3D, where more and smaller cells cost more per query (not yet
+    // measured)
+    cells_.build(x, list_.radius.back() / (Dim == 2 ? 3 : 2));
     if (allow_reorder) {
       p.permute_active(cells_.sorted());
       cells_.renumber_in_sorted_order();

@@ -20,8 +20,7 @@ std::vector<Real> kernel_radii_in_metres(const StepSettings<Dim>& s) {
 template <int Dim>
 SemiImplicitStep<Dim>::SemiImplicitStep(const StepSettings<Dim>& settings)
     : settings_(settings),
-      search_(kernel_radii_in_metres(settings),
-              NeighborSettings{settings.neighbor_skin * settings.spacing, Dim == 2 ? settings.spacing : 0}),
+      search_(kernel_radii_in_metres(settings), NeighborSettings{settings.neighbor_skin * settings.spacing}),
       solver_(make_linear_solver(settings.solver)) {
   const Real l0 = settings_.spacing;
   references_.number_density = lattice_reference<Dim>(settings_.radii.number_density * l0, l0);

@@ -105,17 +105,6 @@ TEST(NeighborSearch, MatchesBruteForce2DReordered) {
 TEST(NeighborSearch, SkinKeepsListsValid2D) {
   check_against_brute_force<2>(true, 0.005);
 }
-TEST(NeighborSearch, CellsOfTheSpacingMatchBruteForce2D) {
-  // the cells of the runs (NeighborSettings::cell = l0): smaller than a third of the radius
-  auto p = random_particles<2>(3000, 1.0, 8);
-  NeighborSearch<2> search({0.021, 0.04}, {0.004, 0.01});
-  search.update(p, true, true);
-  EXPECT_DOUBLE_EQ(search.cells().cell_size(), 0.01);
-  expect_sorted_segments(search, 0.021, 0.04, p.size());
-  EXPECT_EQ(listed_pairs(p, search.list(0.04), 0.04), brute_pairs(p, 0.04));
-  EXPECT_EQ(listed_pairs(p, search.list(0.021), 0.021), brute_pairs(p, 0.021));
-}
-
 TEST(NeighborSearch, MatchesBruteForce3D) {
   check_against_brute_force<3>(false, 0);
 }
