@@ -21,6 +21,9 @@ find_package(fmt REQUIRED)
 add_library(mps_options INTERFACE)
 target_compile_features(mps_options INTERFACE cxx_std_20)
 target_compile_options(mps_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# std::sqrt without the errno check (a compare and a branch per call in every neighbour loop); the results are the
+# same bits: the dam break 2.126 -> 2.078 s on 2 threads, faster in 7 of 8 interleaved rounds (docs/performance.md)
+target_compile_options(mps_options INTERFACE -fno-math-errno)
 # GCC 12 reports false -Wmaybe-uninitialized warnings inside its own AVX-512 intrinsics whenever it inlines Eigen's
 # vectorised reductions (GCC bug 105593, fixed in GCC 13); the warning says nothing about our code there.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
