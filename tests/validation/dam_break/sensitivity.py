@@ -17,7 +17,7 @@ H = 2 * A
 RUNS = [(20, ["1e-4", "2e-4", "5e-4"]), (30, ["1e-4", "2e-4", "3e-4", "4e-4"]),
         (40, ["5e-5", "1e-4", "2e-4", "2.5e-4", "3e-4", "3.5e-4", "4e-4"]), (60, ["5e-5", "1e-4", "2e-4"]),
         (80, ["1.5e-4"])]
-mm = v.read_table(os.path.join(v.SHARED, "data", "martin_moyce_1952", "surge_front.csv"))
+mm = v.read_table(os.path.join(v.DATA, "martin_moyce_1952", "surge_front.csv"))
 print("| l0 | dt [s] | flow Courant | max difference, T in [2, 3] |")
 print("|---|---|---|---|")
 failed = False
