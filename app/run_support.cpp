@@ -74,6 +74,14 @@ class ProgressPrinter : public RunObserver<2> {
     std::fflush(stdout);
   }
 
+  void on_warning(std::string_view message) override {
+    if (quiet_) return;
+    if (open_line_) fmt::print("\n"), open_line_ = false;
+    std::fflush(stdout);
+    fmt::print(stderr, "warning: {}\n", message);
+    std::fflush(stderr);
+  }
+
   void on_finish(const RunResult&, const ParticleSet<2>&) override {
     if (open_line_) fmt::print("\n"), open_line_ = false;
   }
@@ -103,6 +111,9 @@ class Observers : public RunObserver<2> {
   }
   void on_event(std::string_view m) override {
     for (auto* o : all_) o->on_event(m);
+  }
+  void on_warning(std::string_view m) override {
+    for (auto* o : all_) o->on_warning(m);
   }
   void on_finish(const RunResult& r, const ParticleSet<2>& p) override {
     for (auto* o : all_) o->on_finish(r, p);
@@ -187,6 +198,21 @@ void print_case_facts(const Case& c) {
         "warning     the flow Courant number is above 1: the fastest particles would cross more than l0 in "
         "one step, and such runs fail; dt <= {:.2g} s keeps it at 0.5\n",
         0.5 * s.spacing / speed);
+  const auto& d = c.run.domain;
+  fmt::print(
+      "checks      speed bound {:.3g} m/s (3 sqrt(2 g H) unless set: warns once), fails above {:.3g} m/s or "
+      "beyond {:.3g}% of the fluid lost\n",
+      d.speed_bound, d.max_speed, 100 * d.max_lost_fraction);
+  if (s.collision.enabled)
+    fmt::print("collisions  below {:g} l0, restitution {:g}\n", s.collision.distance,
+               s.collision.restitution);
+  else
+    fmt::print(
+        "warning     collisions are off: splash particles then close in and are thrown apart at many times "
+        "their "
+        "speed (every scheme failed the dam break without them, docs/validation.md); collision.enabled = "
+        "true "
+        "is the default\n");
   fmt::print("sensors     {}\n", c.run.sensors.size());
 }
 

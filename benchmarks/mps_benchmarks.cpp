@@ -39,6 +39,11 @@ struct Tank {
     settings.dt = 5e-4;
     settings.spacing = l0;
     settings.gravity = Vec<2>(0, -9.81);
+    // the set-up of the timings in docs/performance.md: O-PND, number-density surface, no collisions
+    settings.source = SourceSettings{DensityTerm::original, false, 0.01, 2.0};
+    settings.gradient.method = GradientMethod::zeroth_order;
+    settings.free_surface.method = FreeSurfaceMethod::number_density;
+    settings.collision.enabled = false;
     step = std::make_unique<SemiImplicitStep<2>>(settings);
     step->initialize(p);
     StageTimer timer;

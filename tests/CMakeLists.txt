@@ -16,7 +16,14 @@ function(mps_validation name script labels timeout)
   set_tests_properties(validation.${name} PROPERTIES LABELS "validation;${labels}" TIMEOUT ${timeout} PROCESSORS 2)
 endfunction()
 mps_validation(still_water still_water ci 900)
-mps_validation(dam_break dam_break ci 900)
+# the README's default case, to its end, from a copy of the repository with nothing beside it (what a user's clone
+# has: no ../shared)
+add_test(NAME validation.dam_break
+         COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validation/in_clean_copy.py dam_break --mps $<TARGET_FILE:mps>
+                 --out ${PROJECT_BINARY_DIR}/validation/dam_break)
+set_tests_properties(validation.dam_break PROPERTIES LABELS "validation;ci" TIMEOUT 1200 PROCESSORS 2)
+mps_validation(dam_break_schemes dam_break_schemes long 5400)
+mps_validation(cases cases long 3600)
 
 find_program(CLANG_FORMAT NAMES clang-format clang-format-14)
 if(CLANG_FORMAT)

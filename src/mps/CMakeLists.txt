@@ -11,6 +11,7 @@ add_library(mps_lib STATIC
   pressure/linear_solver.cpp
   time/semi_implicit_step.cpp
   time/run_loop.cpp
+  time/run_monitor.cpp
   sensors/time_series.cpp
   cases/geometry.cpp
   io/atomic_file.cpp

@@ -31,9 +31,14 @@ class CommandLine(unittest.TestCase):
     def test_check_prints_counts_reference_values_and_courant(self):
         r = mps("check", DAM)
         self.assertEqual(r.returncode, 0, r.stderr)
-        for words in ("3200 fluid", "402 wall", "816 dummy", "n0 = 6.5397", "lambda = 3.7071", "courant", "O-PND", "delta_t"):
+        for words in ("3200 fluid", "402 wall", "816 dummy", "n0 = 6.5397", "lambda = 3.7071", "courant", "delta_t",
+                      "P-PND-DF-HG", "NPCD", "collisions  below 0.8 l0", "speed bound 7.18 m/s"):
             self.assertIn(words, r.stdout)
         self.assertNotIn("warning", r.stdout)
+        # turning the collisions off is said before anything runs
+        r = mps("check", DAM, "--set", "collision.enabled=false")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("warning     collisions are off", r.stdout)
         # a time step at which the fastest particles would cross l0 in one step is flagged before anything runs
         r = mps("check", DAM, "--set", "time.dt=2e-3")
         self.assertEqual(r.returncode, 0, r.stderr)
@@ -105,6 +110,65 @@ class CommandLine(unittest.TestCase):
         r = mps("run", case, "--out", out, "--quiet", "--set", "domain.max_lost_fraction=0.5")
         self.assertEqual(r.returncode, 1)
         self.assertIn("left the domain, more than 50%", r.stderr)
+
+    def falling_block(self, extra=""):
+        case = os.path.join(self.tmp, "falling.toml")
+        with open(case, "w") as f:
+            f.write("[particles]\nspacing = 0.01\n[time]\ndt = 1e-3\nend = 0.3\n[domain]\nmargin = 5.0\n"
+                    "max_lost_fraction = 1.0\n" + extra + "[[geometry.fluid]]\nmin = [0.0, 0.0]\nmax = [0.1, 0.1]\n")
+        return case
+
+    def test_a_particle_faster_than_the_speed_bound_is_told_once_and_where(self):
+        # a block in free fall reaches 2.9 m/s at 0.3 s: above a bound of 0.5 m/s from t = 0.05 s on
+        case = self.falling_block("speed_bound = 0.5\n")
+        out = os.path.join(self.tmp, "bound")
+        r = mps("run", case, "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        warnings = [l for l in r.stderr.splitlines() if l.startswith("warning:")]
+        self.assertEqual(len(warnings), 1, r.stderr)
+        self.assertIn("faster than the speed bound 0.5 m/s (domain.speed_bound)", warnings[0])
+        self.assertIn("from its nearest particle", warnings[0])
+        checks = mps_results.read_summary(out)["checks"]
+        first = checks["first_over_speed_bound"]
+        self.assertLessEqual(first["step"], 51)  # g t > 0.5 m/s from t = 0.051 s
+        self.assertGreater(first["speed"], 0.5)
+        self.assertIn("nearest particle", first["where"])
+        self.assertGreater(checks["fastest_fluid_particle"]["speed"], 2.8)
+        # --quiet prints nothing, the summary still has it
+        r = mps("run", case, "--out", out, "--quiet")
+        self.assertEqual((r.returncode, r.stdout, r.stderr), (0, "", ""))
+        self.assertEqual(mps_results.read_summary(out)["checks"]["first_over_speed_bound"]["step"], first["step"])
+
+    def test_a_speed_explosion_stops_the_run_and_says_where(self):
+        case = self.falling_block("speed_bound = 0.5\nmax_speed = 1.0\n")
+        out = os.path.join(self.tmp, "explosion")
+        r = mps("run", case, "--out", out, "--quiet")
+        self.assertEqual(r.returncode, 1)
+        self.assertRegex(r.stderr, r"step \d+ \(t = [0-9.]+ s\): fluid particle \d+ moves at 1.0\d* m/s, faster than "
+                                   r"domain.max_speed = 1 m/s: \(")
+        self.assertIn("a step earlier it was at", r.stderr)
+        s = mps_results.read_summary(out)
+        self.assertEqual(s["status"], "failed")
+        self.assertIn("faster than domain.max_speed", s["reason"])
+
+    def test_a_particle_that_crosses_into_a_wall_is_reported(self):
+        # a block pressed against a thin wall (no dummies, no collisions) by a sideways gravity of 40 g
+        case = os.path.join(self.tmp, "press.toml")
+        with open(case, "w") as f:
+            f.write("[particles]\nspacing = 0.01\n[time]\ndt = 1e-3\nend = 0.02\n[fluid]\ngravity = [-400.0, 0.0]\n"
+                    "[collision]\nenabled = false\n[domain]\nmin = [-0.5, -0.5]\nmax = [0.5, 0.5]\nmax_lost_fraction = 1.0\n"
+                    "max_speed = 1e6\n[[geometry.wall]]\nname = \"left\"\ntype = \"polyline\"\n"
+                    "points = [[0.0, 0.2], [0.0, 0.0], [0.3, 0.0]]\ndummy_layers = 0\n"
+                    "[[geometry.fluid]]\nmin = [0.0, 0.0]\nmax = [0.05, 0.1]\n")
+        out = os.path.join(self.tmp, "press")
+        r = mps("run", case, "--out", out)
+        self.assertIn("warning: step 5 (t = 0.005 s): fluid particle", r.stderr)
+        self.assertIn("crossed the surface of wall 'left' (geometry.wall[0]) into the solid", r.stderr)
+        self.assertIn("Collisions are off", r.stderr)
+        checks = mps_results.read_summary(out)["checks"]
+        self.assertGreater(checks["wall_entries"], 0)
+        self.assertEqual(checks["first_wall_entry"]["step"], 5)
+        self.assertIn("'left'", checks["first_wall_entry"]["where"])
 
     def test_progress_lines_when_not_a_terminal(self):
         r = mps("run", DAM, "--out", os.path.join(self.tmp, "p"), "--set", "time.end=0.006")

@@ -8,7 +8,7 @@ import tomllib
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "tools", "python"))
-SHARED = os.path.join(os.path.dirname(ROOT), "shared")
+DATA = os.path.join(ROOT, "data")  # measured data the project carries (each folder has a README on its source)
 
 import mps_results  # noqa: E402  (after the path is set)
 
@@ -71,8 +71,80 @@ def pyplot():
 
 
 def read_table(path):
-    """A CSV data file of ../shared/data: '#' comment lines, one header line, then numbers."""
+    """A CSV data file of data/: '#' comment lines, one header line, then numbers."""
     import numpy as np
     with open(path) as f:
         rows = [line for line in f if line.strip() and not line.startswith("#")]
     return np.array([[float(x) for x in r.split(",")] for r in rows[1:]])
+
+
+def snapshot_panels(folder, times, title, path, xlim=None, ylim=None, columns=4):
+    """The particles of the snapshots nearest to `times` [s], fluid coloured by pressure, walls in grey, one panel
+    each, into the PNG `path`."""
+    import numpy as np
+    plt = pyplot()
+    snaps = mps_results.snapshots(folder)
+    stamps = np.array([t for t, _ in snaps])
+    rows = (len(times) + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(3.4 * columns, 3.2 * rows + 0.6), squeeze=False)
+    picked = [snaps[int(np.argmin(np.abs(stamps - t)))] for t in times]
+    fluid_p = [mps_results.read_vtu(p) for _, p in picked]
+    top = max(1.0, max(float(np.percentile(s["pressure"][s["kind"] == 0], 99)) for s in fluid_p))
+    for ax, (t, _), s in zip(axes.flat, picked, fluid_p):
+        x = s["points"]
+        solid = s["kind"] != 0
+        ax.scatter(x[solid, 0], x[solid, 1], s=0.4, c="0.6", linewidths=0)
+        f = ~solid
+        im = ax.scatter(x[f, 0], x[f, 1], s=0.6, c=s["pressure"][f], cmap="viridis", vmin=0, vmax=top, linewidths=0)
+        ax.set_title(f"t = {t:.2f} s", fontsize=9)
+        ax.set_aspect("equal")
+        if xlim:
+            ax.set_xlim(*xlim)
+        if ylim:
+            ax.set_ylim(*ylim)
+        ax.set_xlabel("x [m]", fontsize=8), ax.set_ylabel("y [m]", fontsize=8), ax.tick_params(labelsize=7)
+    for ax in list(axes.flat)[len(picked):]:
+        ax.axis("off")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout(rect=(0, 0, 0.93, 1))
+    bar = fig.add_axes((0.94, 0.15, 0.015, 0.7))
+    fig.colorbar(im, cax=bar, label="p [Pa] (fluid; walls grey)")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def front_against_martin_moyce(case, sensors):
+    """The dam-break front against Martin & Moyce (1952) for T in [2, 3]: (largest relative difference, rows of
+    (T, Z simulated, Z measured)), with T = t sqrt(2 g / a), Z = front / a and a the column's width."""
+    import numpy as np
+    g = -case["fluid"]["gravity"][1]
+    block = case["geometry"]["fluid"][0]
+    a = block["max"][0] - block["min"][0]
+    T = sensors["t"] * np.sqrt(2 * g / a)
+    Z = sensors["front"] / a
+    rows = [(Tm, float(np.interp(Tm, T, Z)), Zm)
+            for Tm, Zm in read_table(os.path.join(DATA, "martin_moyce_1952", "surge_front.csv")) if 2.0 <= Tm <= 3.0]
+    return max(abs(zs - zm) / zm for _, zs, zm in rows), rows
+
+
+def check_run_holds(c, summary, sensors, label="", speed_sensor="max_speed", settle=0.05):
+    """The checks of a run that must hold whatever the case (issue 13): it completed; no fluid particle was faster
+    than the speed bound after the first `settle` seconds (from the case's fluid_speed max sensor); no fluid particle
+    crossed into a wall; at most 1% of the fluid was lost, and none of it through a wall."""
+    import numpy as np
+    checks = summary["checks"]
+    prefix = f"{label}: " if label else ""
+    c.check(f"{prefix}run completed", f"{summary['status']} at t = {summary['simulated_time']:.4g} s",
+            summary["status"] == "completed", "completed")
+    late = sensors["t"] > settle
+    fastest = float(np.nanmax(sensors[speed_sensor][late])) if late.any() else float("nan")
+    at = float(sensors["t"][late][np.nanargmax(sensors[speed_sensor][late])]) if late.any() else float("nan")
+    bound = checks["speed_bound"]
+    c.check(f"{prefix}largest fluid speed after t = {settle} s", f"{fastest:.2f} m/s at t = {at:.3f} s",
+            fastest <= bound, f"<= {bound:.2f} m/s (3 sqrt(2 g H))")
+    c.check(f"{prefix}fluid particles that crossed into a wall", checks["wall_entries"], checks["wall_entries"] == 0,
+            "0")
+    fluid, lost = summary["particles"]["fluid"], summary["particles_lost"]
+    c.check(f"{prefix}fluid lost", f"{lost} ({100 * lost / fluid:.2f}%)", lost <= 0.01 * fluid, "<= 1%")
+    c.check(f"{prefix}fluid lost through a wall (the rest went over the walls)", checks["lost"]["through_walls"],
+            checks["lost"]["through_walls"] == 0, "0")

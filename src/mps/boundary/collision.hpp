@@ -1,7 +1,8 @@
 #pragma once
-/// Optional close-approach collision model (Koshizuka et al. 1998; Lee et al. 2011): a fluid particle closer
-/// than the collision distance to another particle loses the approaching part of their relative velocity,
-/// with a restitution coefficient.
+/// Close-approach collision model (Koshizuka et al. 1998; Lee et al. 2011), on by default: a fluid particle
+/// closer than the collision distance to another particle loses the approaching part of their relative
+/// velocity, with a restitution coefficient. It is applied to the predicted state, before the pressure
+/// solve, as in Lee et al. and PolyMPS.
 #include <cmath>
 #include <span>
 #include <vector>
@@ -13,8 +14,10 @@
 namespace mps {
 
 struct CollisionSettings {
-  bool enabled = false;
-  Real distance = 0.5;     ///< collision distance in units of l0 [-]
+  /// On by default: without it, pairs of splash particles (both on the free surface, so without pressure)
+  /// close in until one becomes an isolated unknown whose pressure throws the other out (docs/validation.md)
+  bool enabled = true;
+  Real distance = 0.8;     ///< collision distance in units of l0 [-]
   Real restitution = 0.2;  ///< restitution coefficient e [-]
 };
 

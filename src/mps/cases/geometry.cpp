@@ -143,14 +143,10 @@ WallPolyline box_wall(const Vec<2>& lower, const Vec<2>& upper, bool open_top, i
   w.wall_layers = wall_layers;
   w.dummy_layers = dummy_layers;
   w.solid_on_right = true;
-  if (open_top) {
-    // down the left side, along the floor, up the right side: the solid is on the right
-    w.points = {{lower[0], upper[1]}, {lower[0], lower[1]}, {upper[0], lower[1]}, {upper[0], upper[1]}};
-    w.closed = false;
-  } else {
-    w.points = {{lower[0], lower[1]}, {lower[0], upper[1]}, {upper[0], upper[1]}, {upper[0], lower[1]}};
-    w.closed = true;
-  }
+  // down the left side, along the floor, up the right side (and back along the top when closed): the solid
+  // is on the right, outside the box
+  w.points = {{lower[0], upper[1]}, {lower[0], lower[1]}, {upper[0], lower[1]}, {upper[0], upper[1]}};
+  w.closed = !open_top;
   return w;
 }
 

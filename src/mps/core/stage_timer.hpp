@@ -10,12 +10,12 @@ namespace mps {
 /// run).
 enum class Stage : int {
   neighbor_search,  ///< cell list, neighbour lists, reordering
-  prediction,       ///< viscosity, gravity, predicted positions
+  prediction,       ///< viscosity, gravity, predicted positions, collisions
   number_density,   ///< number density and free-surface test
   ppe_assembly,     ///< source term and matrix
   ppe_solve,        ///< linear solver
-  correction,       ///< pressure gradient, velocity and position update, collisions
-  sensors_output,   ///< sensors, snapshots, progress
+  correction,       ///< pressure gradient, velocity and position update
+  sensors_output,   ///< run checks (speed, walls, losses), sensors, snapshots, progress
   count
 };
 

@@ -248,6 +248,7 @@ class TableReader {
 
   void set(std::string_view key, const std::string& value) { table_->insert_or_assign(key, value); }
   void set(std::string_view key, bool value) { table_->insert_or_assign(key, value); }
+  void set(std::string_view key, Real value) { table_->insert_or_assign(key, value); }
   void set_point(std::string_view key, const Vec<2>& v) {
     toml::array a;
     a.push_back(v[0]);
@@ -360,6 +361,13 @@ void apply_override(toml::table& root, const std::string& assignment, Problems& 
   }
 }
 
+/// Names of sensors and walls: letters, digits, '_', '-' and '.' (a sensor's name is a CSV column).
+bool valid_name(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+  });
+}
+
 const std::vector<std::string> scheme_names{"O-PND",    "P-PND",       "O-PND-DF",
                                             "P-PND-DF", "O-PND-DF-HG", "P-PND-DF-HG"};
 
@@ -399,8 +407,9 @@ void read_pressure(TableReader& r, Case& c) {
       scheme.reset();
     }
   }
+  // a case that names no scheme gets the paper's recommended P-PND-DF-HG (docs/case-format.md)
   const SchemeParts defaults =
-      scheme ? parts_of(*scheme) : SchemeParts{DensityTerm::original, false, GradientMethod::zeroth_order};
+      scheme ? parts_of(*scheme) : SchemeParts{DensityTerm::proposed, true, GradientMethod::corrected};
   const bool given_density = r.has("density_term"), given_df = r.has("divergence_free"),
              given_gradient = r.has("gradient");
   SchemeParts parts;
@@ -439,11 +448,8 @@ void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
   Sensor<2> s;
   const Real l0 = c.run.step.spacing;
   s.name = r.text("name", std::nullopt);
-  const bool valid_name = !s.name.empty() && std::all_of(s.name.begin(), s.name.end(), [](char ch) {
-    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
-  });
   if (r.has("name")) {
-    if (!valid_name)
+    if (!valid_name(s.name))
       r.problem("name", "use letters, digits, '_', '-' and '.' only (it becomes a CSV column)");
     else if (s.name == "t")
       r.problem("name", "\"t\" is the time column");
@@ -518,7 +524,19 @@ void read_geometry(TableReader g, Case& c) {
     f.finish();
     c.geometry.fluid.push_back(block);
   }
-  for (auto& w : g.tables("wall")) {
+  std::set<std::string> wall_names;
+  auto walls = g.tables("wall");
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    auto& w = walls[k];
+    WallSurface<2> surface;
+    surface.key = fmt::format("geometry.wall[{}]", k);
+    if (w.has("name")) {
+      surface.name = w.text("name", std::nullopt);
+      if (!valid_name(surface.name))
+        w.problem("name", "use letters, digits, '_', '-' and '.' only");
+      else if (!wall_names.insert(surface.name).second)
+        w.problem("name", fmt::format("\"{}\" is used by another wall", surface.name));
+    }
     enum class Shape { box, polyline };
     const Shape shape =
         w.choice<Shape>("type", std::nullopt, {{"box", Shape::box}, {"polyline", Shape::polyline}});
@@ -536,13 +554,17 @@ void read_geometry(TableReader g, Case& c) {
       line.solid_on_right = w.choice<bool>("solid_side", "right", {{"right", true}, {"left", false}});
       line.wall_layers = wall_layers;
       line.dummy_layers = dummy_layers;
-      for (std::size_t k = 0; k + 1 < line.points.size(); ++k)
-        if (!((line.points[k + 1] - line.points[k]).norm() > 0)) {
-          w.problem("points", fmt::format("points {} and {} coincide", k, k + 1));
+      for (std::size_t v = 0; v + 1 < line.points.size(); ++v)
+        if (!((line.points[v + 1] - line.points[v]).norm() > 0)) {
+          w.problem("points", fmt::format("points {} and {} coincide", v, v + 1));
           break;
         }
     }
     w.finish();
+    surface.points = line.points;
+    surface.closed = line.closed;
+    surface.solid_on_right = line.solid_on_right;
+    c.run.walls.push_back(std::move(surface));
     c.geometry.walls.push_back(line);
   }
   g.finish();
@@ -620,7 +642,7 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
     TableReader r = top.table("free_surface");
     auto& fs = step.free_surface;
     fs.method = r.choice<FreeSurfaceMethod>(
-        "method", "number-density",
+        "method", "npcd",
         {{"number-density", FreeSurfaceMethod::number_density}, {"npcd", FreeSurfaceMethod::npcd}});
     fs.beta = r.number("beta", c.dimension == 3 ? 0.98 : 0.97, Range{0, 1, true, false});
     fs.npcd_delta = r.number("npcd_delta", 0.2, positive);
@@ -632,8 +654,8 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
   {
     TableReader r = top.table("collision");
     auto& col = step.collision;
-    col.enabled = r.boolean("enabled", false);
-    col.distance = r.number("distance", 0.5, Range{0, 1, true, false});
+    col.enabled = r.boolean("enabled", true);
+    col.distance = r.number("distance", 0.8, Range{0, 1, true, false});
     col.restitution = r.number("restitution", 0.2, between(0, 1));
     if (col.distance > step.radii.number_density)
       r.problem("distance", "must not exceed mps.number_density_radius");
@@ -653,11 +675,14 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
     r.finish();
   }
   std::optional<Vec<2>> domain_lower, domain_upper;
+  std::optional<Real> speed_bound, max_speed;
   Real margin = 0;
   {
     TableReader r = top.table("domain");
     if (r.has("min")) domain_lower = r.point("min", std::nullopt);
     if (r.has("max")) domain_upper = r.point("max", std::nullopt);
+    if (r.has("speed_bound")) speed_bound = r.number("speed_bound", std::nullopt, positive);
+    if (r.has("max_speed")) max_speed = r.number("max_speed", std::nullopt, positive);
     margin = r.number("margin", 0.5, non_negative);
     c.run.domain.max_lost_fraction = r.number("max_lost_fraction", 0.01, between(0, 1));
     r.finish();
@@ -705,10 +730,26 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
     if (where && !inside(where->second))
       problems.push_back({fmt::format("sensor[{}].{}", k, where->first), "lies outside the domain"});
   }
+  // the speed bound: three times the free-fall speed over the height of the water, sqrt(2 g H)
+  {
+    Real low = INFINITY, high = -INFINITY;
+    for (Index i = 0; i < c.particles.size(); ++i)
+      if (c.particles.kind[i] == ParticleKind::fluid)
+        low = std::min(low, c.particles.position[i][1]), high = std::max(high, c.particles.position[i][1]);
+    const Real height = high > low ? high - low + l0 : l0;
+    const Real free_fall = std::sqrt(2 * step.gravity.norm() * height);
+    c.run.domain.speed_bound = speed_bound.value_or(free_fall > 0 ? 3 * free_fall : INFINITY);
+    c.run.domain.max_speed = max_speed.value_or(10 * c.run.domain.speed_bound);
+    if (c.run.domain.max_speed < c.run.domain.speed_bound)
+      problems.push_back({"domain.max_speed", fmt::format("must be at least domain.speed_bound ({:g} m/s)",
+                                                          c.run.domain.speed_bound)});
+  }
   {
     TableReader r = top.table("domain");
     r.set_point("min", c.run.domain.lower);
     r.set_point("max", c.run.domain.upper);
+    r.set("speed_bound", c.run.domain.speed_bound);
+    r.set("max_speed", c.run.domain.max_speed);
   }
   if (!problems.empty()) throw InputError(problems);
 

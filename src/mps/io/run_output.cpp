@@ -84,6 +84,38 @@ void RunFolderWriter<Dim>::on_finish(const RunResult&, const ParticleSet<Dim>&) 
   solver_.flush();
 }
 
+namespace {
+
+/// One event of the run checks as a table (an empty table when it did not happen).
+toml::table event_table(const ParticleEvent& e, int dimension) {
+  if (!e.happened()) return {};
+  toml::array position;
+  for (int d = 0; d < dimension; ++d) position.push_back(e.position[d]);
+  toml::table t{{"step", e.step},
+                {"time", e.time},
+                {"particle", static_cast<int64_t>(e.particle)},
+                {"position", position},
+                {"speed", e.speed}};
+  if (!e.where.empty()) t.insert("where", e.where);
+  return t;
+}
+
+toml::table checks_table(const RunChecks& c, int dimension) {
+  return toml::table{
+      {"speed_bound", c.speed_bound},
+      {"max_speed", c.max_speed},
+      {"fastest_fluid_particle", event_table(c.fastest, dimension)},
+      {"first_over_speed_bound", event_table(c.over_bound, dimension)},
+      {"wall_entries", c.wall_entries},
+      {"first_wall_entry", event_table(c.first_wall_entry, dimension)},
+      {"lost", toml::table{{"through_walls", c.lost_through_walls},
+                           {"past_walls", c.lost_past_walls},
+                           {"first", event_table(c.first_lost, dimension)}}},
+  };
+}
+
+}  // namespace
+
 void write_summary(const std::filesystem::path& path, const RunSummary& s) {
   const RunResult& r = s.result;
   const Index particles = s.fluid + s.wall + s.dummy + s.rigid;
@@ -117,6 +149,7 @@ void write_summary(const std::filesystem::path& path, const RunSummary& s) {
                                 {"rigid", s.rigid},
                                 {"total", particles}}},
       {"particles_lost", r.particles_lost},
+      {"checks", checks_table(r.checks, s.dimension)},
       {"steps", r.steps},
       {"simulated_time", r.end_time},
       {"snapshots", r.snapshots},

@@ -56,6 +56,7 @@ struct RunSummary {
   std::string git_commit;
   std::string resolved_toml;  ///< embedded as "settings"
   int threads = 1;
+  int dimension = 2;
   double process_seconds = 0;       ///< from the start of the program to the summary
   long long peak_memory_bytes = 0;  ///< peak resident memory of the process (VmHWM), 0 where unknown
   Index fluid = 0, wall = 0, dummy = 0, rigid = 0;

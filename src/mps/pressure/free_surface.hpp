@@ -16,7 +16,7 @@ enum class FreeSurfaceMethod {
 };
 
 struct FreeSurfaceSettings {
-  FreeSurfaceMethod method = FreeSurfaceMethod::number_density;
+  FreeSurfaceMethod method = FreeSurfaceMethod::npcd;
   /// Candidate when n*_i < beta n0 [-].
   Real beta = 0.97;
   /// NPCD: a candidate is taken back as inner when its centroid deviation is below delta l0 [-] ...

@@ -14,7 +14,7 @@ enum class GradientMethod {
 };
 
 struct GradientSettings {
-  GradientMethod method = GradientMethod::zeroth_order;
+  GradientMethod method = GradientMethod::corrected;
   GradientReference reference = GradientReference::minimum;  ///< Phat_i (the paper) or P_i (consistent form)
   /// The corrected form is used where the smallest eigenvalue of the moment matrix is at least this fraction
   /// of its value n0 / d for a fully surrounded particle; elsewhere (free surface, sparse or one-sided

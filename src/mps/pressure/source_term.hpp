@@ -12,10 +12,11 @@ enum class DensityTerm {
 };
 
 struct SourceSettings {
-  DensityTerm density_term = DensityTerm::original;
-  bool divergence_free = false;  ///< add the divergence-free term and use n^t (paper Eqs. 6-7)
-  Real gamma = 0.01;             ///< relaxation coefficient of the original term [-]
-  Real c_s = 2.0;                ///< propagation speed of the proposed term [m/s]
+  DensityTerm density_term =
+      DensityTerm::proposed;    ///< with the next two: P-PND-DF-HG, the recommended scheme
+  bool divergence_free = true;  ///< add the divergence-free term and use n^t (paper Eqs. 6-7)
+  Real gamma = 0.01;            ///< relaxation coefficient of the original term [-]
+  Real c_s = 2.0;               ///< propagation speed of the proposed term [m/s]
 };
 
 /// Coefficients of one source term: source_i = density (n0 - n_i) / n0 + divergence <div u*>_i.

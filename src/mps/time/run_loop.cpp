@@ -43,6 +43,7 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   balance_report().reset();
   SemiImplicitStep<Dim> step(settings.step);
   step.initialize(particles);
+  RunMonitor<Dim> monitor(settings, particles);
 
   const Real dt = settings.time.dt;
   const Real l0 = settings.step.spacing;
@@ -95,18 +96,22 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
             "tolerance {:.3g})",
             report.solve.iterations, report.solve.relative_residual, settings.step.solver.tolerance));
       check_finite(particles);
-      const Index left = particles.retire_if([&](Index i) {
+      for (const auto& warning : monitor.after_step(s, t, particles)) observer.on_warning(warning);
+      const auto leaving = [&](Index i) {
         return particles.kind[i] == ParticleKind::fluid && outside(settings.domain, particles.position[i]);
-      });
-      if (left > 0) {
+      };
+      if (monitor.before_loss(s, t, particles, leaving) > 0) {
+        const Index left = particles.retire_if(leaving);
         result.particles_lost += left;
-        observer.on_event(
-            fmt::format("step {} (t = {:.6g} s): {} particle{} left the domain ({} lost in all)", s, t, left,
-                        left > 1 ? "s" : "", result.particles_lost));
+        const RunChecks& c = monitor.checks();
+        observer.on_event(fmt::format(
+            "step {} (t = {:.6g} s): {} particle{} left the domain ({} lost in all: {} through walls, {} "
+            "past them)",
+            s, t, left, left > 1 ? "s" : "", result.particles_lost, c.lost_through_walls, c.lost_past_walls));
         if (result.particles_lost > lost_allowed)
-          throw SimulationError(
-              fmt::format("{} fluid particles left the domain, more than {:.3g}% of the fluid",
-                          result.particles_lost, 100 * settings.domain.max_lost_fraction));
+          throw SimulationError(fmt::format(
+              "{} fluid particles left the domain, more than {:.3g}% of the fluid; {}", result.particles_lost,
+              100 * settings.domain.max_lost_fraction, monitor.first_loss()));
       }
       if (!settled_reported && t >= settings.settling.duration) {
         observer.on_event(fmt::format("settling finished at t = {:.6g} s", t));
@@ -160,6 +165,7 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   result.mean_surface_particles = surface / solved;
   result.mean_gradient_fallbacks = fallbacks / solved;
   result.thread_shares = balance_report().mean_shares();
+  result.checks = monitor.checks();
   // the last state is always in the snapshots (the failing one too, to see what went wrong)
   const bool last_written =
       result.status == "completed" && settings.time.output_interval > 0 && result.snapshots > 0 &&

@@ -9,6 +9,7 @@
 
 #include "mps/core/particle_set.hpp"
 #include "mps/core/stage_timer.hpp"
+#include "mps/time/run_monitor.hpp"
 #include "mps/time/run_settings.hpp"
 #include "mps/time/semi_implicit_step.hpp"
 
@@ -36,6 +37,8 @@ struct RunResult {
   Index particles = 0;  ///< all particles at the start
   Index particles_lost = 0;
   Index snapshots = 0;
+  RunChecks
+      checks;  ///< the fastest fluid particle, the speed warning, wall crossings, how particles were lost
   // pressure solves
   double mean_iterations = 0;
   Index max_iterations = 0;
@@ -71,6 +74,9 @@ class RunObserver {
   virtual void on_step(Index /*step*/, Real /*t*/, const StepReport& /*report*/) {}
   /// Something the user should know (particles lost, settling finished).
   virtual void on_event(std::string_view /*message*/) {}
+  /// Something that may end the run if it goes on (a particle faster than the speed bound, one inside a
+  /// wall).
+  virtual void on_warning(std::string_view /*message*/) {}
   /// The run has ended; `p` is the last state (the failing one when it failed).
   virtual void on_finish(const RunResult& /*result*/, const ParticleSet<Dim>& /*p*/) {}
 };

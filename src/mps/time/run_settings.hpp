@@ -1,6 +1,9 @@
 #pragma once
 /// Settings of a whole run: the step, the time control, the settling phase, the domain and the sensors.
+#include <limits>
 #include <vector>
+
+#include "mps/boundary/wall_surface.hpp"
 
 #include "mps/sensors/sensors.hpp"
 #include "mps/time/step_settings.hpp"
@@ -28,11 +31,15 @@ struct SettlingSettings {
   Real relaxation_time = 0;  ///< tau of the damping method [s]
 };
 
-/// The box outside which particles are lost; a run stops when more than a fraction of the fluid is lost.
+/// The box outside which particles are lost, and the limits a run is held to: it stops when more than a
+/// fraction of the fluid is lost or when a fluid particle exceeds `max_speed`, and warns once when one
+/// exceeds `speed_bound`.
 template <int Dim>
 struct DomainSettings {
   Vec<Dim> lower = Vec<Dim>::Zero(), upper = Vec<Dim>::Zero();  ///< [m]
   Real max_lost_fraction = 0.01;                                ///< of the fluid particles [-]
+  Real speed_bound = std::numeric_limits<Real>::infinity();     ///< warning threshold [m/s]
+  Real max_speed = std::numeric_limits<Real>::infinity();       ///< failure threshold [m/s]
 };
 
 template <int Dim>
@@ -41,6 +48,7 @@ struct RunSettings {
   TimeSettings time;
   SettlingSettings settling;
   DomainSettings<Dim> domain;
+  std::vector<WallSurface<Dim>> walls;  ///< the walls' surfaces, for the checks of the run
   std::vector<Sensor<Dim>> sensors;
 };
 

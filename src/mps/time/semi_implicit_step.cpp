@@ -62,11 +62,20 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
   }
   t = timer.add(Stage::neighbor_search, t);
 
-  // 1. Prediction: u* = u + dt (nu <lap u> + g), r* = r + dt u*
+  // 1. Prediction: u* = u + dt (nu <lap u> + g), r* = r + dt u*; then the collisions on (u*, r*), so that
+  // close approaches are resolved before the PPE sees them (docs/validation.md: with collisions only after
+  // the correction, the divergence-free terms stopped colliding pairs by an impulsive pressure that
+  // overshoots, and O-PND-DF and O-PND-DF-HG threw particles out of the dam break)
   predict(p, forcing);
   t = timer.add(Stage::prediction, t);
   search_.update(p, false);
   t = timer.add(Stage::neighbor_search, t);
+  if (settings_.collision.enabled) {
+    report.collisions = collide(p);
+    t = timer.add(Stage::prediction, t);
+    if (report.collisions > 0) search_.update(p, false);  // collisions move particles by dt du
+    t = timer.add(Stage::neighbor_search, t);
+  }
 
   // 2. Number density n* at r*, free-surface flags
   report.surface_particles = evaluate_density_and_surface(p);
@@ -90,16 +99,10 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
   report.solve = solve_pressure(p);
   t = timer.add(Stage::ppe_solve, t);
 
-  // 4. Correction: u = u* - dt / rho <grad P>, r = r* + dt (u - u*); then the optional collisions
+  // 4. Correction: u = u* - dt / rho <grad P>, r = r* + dt (u - u*); then the collisions again, so that the
+  // pressure's own push cannot drive a particle into a wall or another particle unchecked
   report.gradient_fallbacks = correct(p);
-  if (settings_.collision.enabled) {
-    report.collisions =
-        apply_collisions<Dim>(p.n_active(), std::span<Vec<Dim>>(p.position.data(), p.n_active()),
-                              std::span<Vec<Dim>>(p.velocity.data(), p.n_active()), p.kind,
-                              search_.list(settings_.radii.number_density * settings_.spacing),
-                              settings_.collision.distance * settings_.spacing,
-                              settings_.collision.restitution, settings_.dt, scratch_vectors_);
-  }
+  if (settings_.collision.enabled) report.collisions += collide(p);
   if (forcing.damping > 0) {
     const Real keep = 1 - forcing.damping;
     parallel_for(p.n_active(), [&](Index i) {
@@ -130,6 +133,15 @@ void SemiImplicitStep<Dim>::predict(ParticleSet<Dim>& p, const StepForcing& forc
     p.velocity[i] += dt * accel[i];
     p.position[i] += dt * p.velocity[i];
   });
+}
+
+template <int Dim>
+Index SemiImplicitStep<Dim>::collide(ParticleSet<Dim>& p) {
+  return apply_collisions<Dim>(p.n_active(), std::span<Vec<Dim>>(p.position.data(), p.n_active()),
+                               std::span<Vec<Dim>>(p.velocity.data(), p.n_active()), p.kind,
+                               search_.list(settings_.radii.number_density * settings_.spacing),
+                               settings_.collision.distance * settings_.spacing,
+                               settings_.collision.restitution, settings_.dt, scratch_vectors_);
 }
 
 template <int Dim>

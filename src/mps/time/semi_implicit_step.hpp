@@ -38,6 +38,7 @@ class SemiImplicitStep {
  private:
   Stencil<Dim> stencil(const ParticleSet<Dim>& p, Real radius_in_l0) const;
   void predict(ParticleSet<Dim>& p, const StepForcing& forcing);
+  Index collide(ParticleSet<Dim>& p);
   Index evaluate_density_and_surface(ParticleSet<Dim>& p);
   void compute_source(const ParticleSet<Dim>& p);
   SolveStats solve_pressure(ParticleSet<Dim>& p);

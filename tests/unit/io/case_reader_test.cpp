@@ -1,6 +1,7 @@
 // The case reader: what it accepts, what it resolves, and what it refuses (naming the key and the reason).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -69,12 +70,21 @@ TEST(CaseReader, MinimalCaseLoadsWithDefaults) {
   EXPECT_DOUBLE_EQ(c.run.step.radii.laplacian, 4.0);
   EXPECT_DOUBLE_EQ(c.run.step.source.gamma, 0.01);
   EXPECT_DOUBLE_EQ(c.run.step.solver.tolerance, 1e-8);
-  EXPECT_EQ(c.scheme, "O-PND");
+  // a case that chooses nothing gets the recommended set-up: P-PND-DF-HG, NPCD, collisions below 0.8 l0
+  EXPECT_EQ(c.scheme, "P-PND-DF-HG");
+  EXPECT_EQ(c.run.step.free_surface.method, FreeSurfaceMethod::npcd);
+  EXPECT_TRUE(c.run.step.collision.enabled);
+  EXPECT_DOUBLE_EQ(c.run.step.collision.distance, 0.8);
+  // the speed bound: 3 sqrt(2 g H) over the water's height H = 0.2 m, and the failure limit ten times it
+  EXPECT_NEAR(c.run.domain.speed_bound, 3 * std::sqrt(2 * 9.81 * 0.2), 1e-12);
+  EXPECT_NEAR(c.run.domain.max_speed, 10 * c.run.domain.speed_bound, 1e-12);
+  ASSERT_EQ(c.run.walls.size(), 1u);
+  EXPECT_EQ(c.run.walls[0].label(), "geometry.wall[0]");
   EXPECT_EQ(c.particles.count(ParticleKind::fluid), 400);
   EXPECT_GT(c.particles.count(ParticleKind::wall), 0);
   // the resolved case names every default, so that a run can be repeated from case.toml alone
-  for (const char* key :
-       {"laplacian_radius", "gamma", "c_s", "alpha", "tolerance", "beta", "restitution", "output_interval"})
+  for (const char* key : {"laplacian_radius", "gamma", "c_s", "alpha", "tolerance", "beta", "restitution",
+                          "output_interval", "scheme", "speed_bound", "max_speed"})
     EXPECT_NE(c.resolved_toml.find(key), std::string::npos) << key;
   // and it reads back to the same settings
   const Case again = load_case(write_case(c.resolved_toml, "resolved.toml"), {});
@@ -186,6 +196,36 @@ TEST(CaseReader, SensorsAreChecked) {
   EXPECT_TRUE(has_problem(p, "sensor[1].name", "letters, digits")) << dump(p);
   p = problems_of(minimal + "\n[[sensor]]\nname = \"q\"\ntype = \"thermometer\"\n");
   EXPECT_TRUE(has_problem(p, "sensor[1].type", "is not one of")) << dump(p);
+}
+
+TEST(CaseReader, WallsHaveNamesAndSpeedLimitsAreChecked) {
+  std::string named = minimal;
+  named.replace(named.find("type = \"box\""), 12, "name = \"tank\"\ntype = \"box\"");
+  const Case c = load_case(write_case(named + "\n[domain]\nspeed_bound = 3.0\n"), {});
+  EXPECT_EQ(c.run.walls[0].label(), "'tank' (geometry.wall[0])");
+  EXPECT_DOUBLE_EQ(c.run.domain.speed_bound, 3.0);
+  EXPECT_DOUBLE_EQ(c.run.domain.max_speed, 30.0);
+  auto p = problems_of(named +
+                       "\n[[geometry.wall]]\nname = \"tank\"\ntype = \"polyline\"\npoints = [[0.6, 0.0], "
+                       "[0.6, 0.4]]\n");
+  EXPECT_TRUE(has_problem(p, "geometry.wall[1].name", "used by another wall")) << dump(p);
+  p = problems_of(minimal + "\n[domain]\nspeed_bound = 3.0\nmax_speed = 2.0\n");
+  EXPECT_TRUE(has_problem(p, "domain.max_speed", "at least domain.speed_bound")) << dump(p);
+  p = problems_of(minimal + "\n[domain]\nspeed_bound = -1.0\n");
+  EXPECT_TRUE(has_problem(p, "domain.speed_bound", "greater than 0")) << dump(p);
+}
+
+TEST(CaseReader, AClosedBoxHoldsItsFluidWithItsLayersOutside) {
+  std::string closed = minimal;
+  closed.replace(closed.find("max = [0.5, 0.4]"), 16, "max = [0.5, 0.4]\nopen_top = false");
+  const Case c = load_case(write_case(closed), {});
+  EXPECT_EQ(c.particles.count(ParticleKind::fluid), 400);
+  for (Index i = 0; i < c.particles.size(); ++i) {
+    if (c.particles.kind[i] == ParticleKind::fluid) continue;
+    const Vec<2> x = c.particles.position[i];
+    EXPECT_TRUE(x[0] < 0 || x[0] > 0.5 || x[1] < 0 || x[1] > 0.4)
+        << "wall particle inside the box at " << x.transpose();
+  }
 }
 
 TEST(CaseReader, SyntaxErrorsNameTheLine) {

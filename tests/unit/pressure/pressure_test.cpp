@@ -43,9 +43,12 @@ struct Block {
     const Stencil<2> s{p.position, search.list(2.1 * l0), Weight(2.1 * l0)};
     const Real n0 = lattice_reference<2>(2.1 * l0, l0).n0;
     for (Index i = 0; i < p.size(); ++i) p.number_density[i] = number_density_at(i, s);
-    detect_free_surface<2>(p.size(), p.kind, s, p.number_density, n0, l0, FreeSurfaceSettings{},
+    FreeSurfaceSettings number_density_test;
+    number_density_test.method = FreeSurfaceMethod::number_density;
+    detect_free_surface<2>(p.size(), p.kind, s, p.number_density, n0, l0, number_density_test,
                            p.free_surface);
-    const auto term = make_source_term(SourceSettings{}, 1000, 1e-3, l0);
+    const auto term =
+        make_source_term(SourceSettings{DensityTerm::original, false, 0.01, 2.0}, 1000, 1e-3, l0);
     source.resize(p.size());
     for (Index i = 0; i < p.size(); ++i) source[i] = term.at(p.number_density[i], n0, 0);
     const auto lap_ref = lattice_reference<2>(4.0 * l0, l0);

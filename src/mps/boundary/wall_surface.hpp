@@ -1,0 +1,103 @@
+#pragma once
+/// The fluid-side surface of a wall, for the checks of a run: which particles crossed into a wall, and how
+/// far a point is from it. In 2D a wall surface is the polyline the wall's layers were built behind.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "mps/core/types.hpp"
+
+namespace mps {
+
+/// A wall as the run sees it: its name, its fluid-side surface and the side of the solid.
+template <int Dim>
+struct WallSurface {
+  std::string name;              ///< its name in the case ("" when it has none)
+  std::string key;               ///< where the case defines it, e.g. "geometry.wall[0]"
+  std::vector<Vec<Dim>> points;  ///< vertices of the surface [m] (2D: a polyline)
+  bool closed = false;           ///< the last vertex joins the first
+  bool solid_on_right = true;    ///< side of the solid, looking from one vertex to the next
+
+  std::size_t n_segments() const { return closed ? points.size() : points.size() - 1; }
+  /// How messages name it: "'tank' (geometry.wall[0])", or the key alone.
+  std::string label() const { return name.empty() ? key : "'" + name + "' (" + key + ")"; }
+};
+
+/// How the path of a particle during one step met a wall surface.
+enum class SurfaceCrossing {
+  none,
+  into_solid,    ///< from the fluid side of a segment to its solid side
+  out_of_solid,  ///< back from the solid side to the fluid side
+};
+
+namespace detail {
+/// z component of the 2D cross product a x b.
+template <int Dim>
+Real cross2(const Vec<Dim>& a, const Vec<Dim>& b) {
+  return a[0] * b[1] - a[1] * b[0];
+}
+}  // namespace detail
+
+/// Whether the straight path from `from` to `to` crosses a segment of the surface, and in which direction
+/// (the first crossing along the path). 2D only: in 3D (no wall surfaces yet) it is always `none`.
+template <int Dim>
+SurfaceCrossing crossing(const WallSurface<Dim>& wall, const Vec<Dim>& from, const Vec<Dim>& to) {
+  if constexpr (Dim != 2) {
+    return SurfaceCrossing::none;
+  } else {
+    const Vec<2> d = to - from;
+    Real first = std::numeric_limits<Real>::infinity();
+    SurfaceCrossing found = SurfaceCrossing::none;
+    const std::size_t n = wall.points.size();
+    for (std::size_t s = 0; s < wall.n_segments(); ++s) {
+      const Vec<2> a = wall.points[s], b = wall.points[(s + 1) % n];
+      // boxes first: almost every path is far from almost every segment
+      if (std::max(from[0], to[0]) < std::min(a[0], b[0]) ||
+          std::min(from[0], to[0]) > std::max(a[0], b[0]) ||
+          std::max(from[1], to[1]) < std::min(a[1], b[1]) || std::min(from[1], to[1]) > std::max(a[1], b[1]))
+        continue;
+      const Vec<2> e = b - a;
+      // path from + t d meets segment a + u e: solve with 2D cross products
+      const Real denominator = detail::cross2<2>(d, e);
+      if (denominator == 0) continue;  // parallel
+      const Vec<2> w = a - from;
+      const Real t = detail::cross2<2>(w, e) / denominator;
+      const Real u = detail::cross2<2>(w, d) / denominator;
+      if (!(t > 0 && t <= 1 && u >= 0 && u <= 1) || !(t < first)) continue;
+      // the side `from` lies on: the solid is on the right of e when solid_on_right (cross(e, x - a) < 0); a
+      // path that ends on the surface has crossed it (t = 1), one that starts there has not (t = 0)
+      const Real side = detail::cross2<2>(e, from - a);
+      const bool from_fluid = wall.solid_on_right ? side > 0 : side < 0;
+      first = t;
+      found = from_fluid ? SurfaceCrossing::into_solid : SurfaceCrossing::out_of_solid;
+    }
+    return found;
+  }
+}
+
+/// Distance from x to the surface [m] (2D; infinity in 3D).
+template <int Dim>
+Real distance_to(const WallSurface<Dim>& wall, const Vec<Dim>& x) {
+  Real best = std::numeric_limits<Real>::infinity();
+  if constexpr (Dim == 2) {
+    const std::size_t n = wall.points.size();
+    for (std::size_t s = 0; s < wall.n_segments(); ++s) {
+      const Vec<2> a = wall.points[s], e = wall.points[(s + 1) % n] - a;
+      const Real u = std::clamp((x - a).dot(e) / e.squaredNorm(), Real(0), Real(1));
+      best = std::min(best, (a + u * e - x).norm());
+    }
+  }
+  return best;
+}
+
+/// Lower and upper corners of the box around a surface.
+template <int Dim>
+std::pair<Vec<Dim>, Vec<Dim>> bounding_box(const WallSurface<Dim>& wall) {
+  Vec<Dim> low = Vec<Dim>::Constant(std::numeric_limits<Real>::infinity()), high = -low;
+  for (const auto& p : wall.points) low = low.cwiseMin(p), high = high.cwiseMax(p);
+  return {low, high};
+}
+
+}  // namespace mps
