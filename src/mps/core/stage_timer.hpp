@@ -11,7 +11,7 @@ namespace mps {
 enum class Stage : int {
   neighbor_search,  ///< cell list, neighbour lists, reordering
   prediction,       ///< viscosity, gravity, predicted positions, collisions
-  number_density,   ///< number density and free-surface test
+  number_density,   ///< number density (n^t of the divergence-free terms, n*) and free-surface test
   ppe_assembly,     ///< source term and matrix
   ppe_solve,        ///< linear solver
   correction,       ///< pressure gradient, velocity and position update

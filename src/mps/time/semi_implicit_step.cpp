@@ -55,12 +55,13 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
   // 0. Neighbour lists valid at r^t (particles renumbered in cell order when they are rebuilt); n^t for DF
   // terms
   search_.update(p, true);
+  t = timer.add(Stage::neighbor_search, t);
   if (source_term_.uses_start_density) {
     const auto s = stencil(p, settings_.radii.number_density);
     start_density_.resize(p.n_active());
     parallel_for(p.n_active(), [&](Index i) { start_density_[i] = number_density_at(i, s); });
+    t = timer.add(Stage::number_density, t);
   }
-  t = timer.add(Stage::neighbor_search, t);
 
   // 1. Prediction: u* = u + dt (nu <lap u> + g), r* = r + dt u*; then the collisions on (u*, r*), so that
   // close approaches are resolved before the PPE sees them (docs/validation.md: with collisions only after
