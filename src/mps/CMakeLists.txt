@@ -16,6 +16,8 @@ add_library(mps_lib STATIC
   cases/geometry.cpp
   io/atomic_file.cpp
   io/case_reader.cpp
+  io/read_geometry.cpp
+  io/read_sensors.cpp
   io/run_output.cpp
   io/vtu_writer.cpp
   ${build_info_cpp})

@@ -1,0 +1,83 @@
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <set>
+#include <string>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "mps/core/error.hpp"
+#include "mps/io/case_sections.hpp"
+
+namespace mps::io {
+
+void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
+  Sensor<2> s;
+  const Real l0 = c.run.step.spacing;
+  s.name = r.text("name", std::nullopt);
+  if (r.has("name")) {
+    if (!valid_name(s.name))
+      r.problem("name", "use letters, digits, '_', '-' and '.' only (it becomes a CSV column)");
+    else if (s.name == "t")
+      r.problem("name", "\"t\" is the time column");
+    else if (!names.insert(s.name).second)
+      r.problem("name", fmt::format("\"{}\" is used by another sensor", s.name));
+  }
+  enum class Type { pressure, water_level, front, fluid_speed };
+  const Type type = r.choice<Type>("type", std::nullopt,
+                                   {{"pressure", Type::pressure},
+                                    {"water_level", Type::water_level},
+                                    {"front", Type::front},
+                                    {"fluid_speed", Type::fluid_speed}});
+  switch (type) {
+    case Type::pressure: {
+      PressureProbe<2> probe;
+      const bool disc = r.has("position"), box = r.has("min") || r.has("max");
+      if (disc == box) {
+        r.problem("position", "give either position (with radius) for a disc or min and max for a box");
+        break;
+      }
+      probe.is_box = box;
+      if (disc) {
+        probe.center = r.point("position", std::nullopt);
+        probe.radius = r.number("radius", 2.0 * l0, positive);
+      } else {
+        probe.lower = r.point("min", std::nullopt);
+        probe.upper = r.point("max", std::nullopt);
+        if ((probe.upper.array() <= probe.lower.array()).any())
+          r.problem("max", "must be greater than min in every component");
+      }
+      s.kind = probe;
+      break;
+    }
+    case Type::water_level: {
+      WaterLevelGauge<2> g;
+      g.position[0] = r.number("x", std::nullopt);
+      g.half_width = r.number("half_width", l0, positive);
+      g.max_gap = r.number("max_gap", 2.0 * l0, positive);
+      g.datum = r.number("datum", 0.0);
+      s.kind = g;
+      break;
+    }
+    case Type::front: {
+      FrontSensor<2> f;
+      f.origin = r.point("origin", Vec<2>::Zero());
+      const Vec<2> d = r.point("direction", Vec<2>::UnitX());
+      if (!(d.norm() > 0))
+        r.problem("direction", "must not be zero");
+      else
+        f.direction = d.normalized();
+      s.kind = f;
+      break;
+    }
+    case Type::fluid_speed: {
+      s.kind = FluidSpeedSensor{r.choice<bool>("statistic", "rms", {{"rms", false}, {"max", true}})};
+      break;
+    }
+  }
+  r.finish();
+  c.run.sensors.push_back(std::move(s));
+}
+
+}  // namespace mps::io
