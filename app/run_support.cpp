@@ -7,6 +7,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -213,12 +214,31 @@ void print_case_facts(const Case& c) {
         "speed (every scheme failed the dam break without them, docs/validation.md); collision.enabled = "
         "true "
         "is the default\n");
+  for (const auto& w : c.wave_makers) {
+    if (w.law == "series") {
+      fmt::print("wave maker  {} ({}) moves by a time series\n", w.wall, w.motion);
+      continue;
+    }
+    fmt::print(
+        "wave maker  {} ({}, {}): T = {:g} s, depth {:g} m{}: stroke S = {:.4g} m{}; kh = {:.3g}, L = {:.4g} "
+        "m, "
+        "c_g = {:.3g} m/s; linear theory H = {:.4g} m (H/L = {:.3g}, H/h = {:.3g})\n",
+        w.wall, w.motion, w.law, w.period, w.depth,
+        w.motion == "flap" ? fmt::format(", hinge {:g} m above the floor", w.hinge_height) : "", w.stroke,
+        w.motion == "flap"
+            ? fmt::format(" (angle amplitude {:.3g} deg)", w.angle_amplitude * 180 / std::numbers::pi)
+            : fmt::format(" (amplitude {:.4g} m)", w.stroke / 2),
+        w.kh, w.wavelength, w.group_velocity, w.height, w.height / w.wavelength, w.height / w.depth);
+  }
   fmt::print("sensors     {}\n", c.run.sensors.size());
 }
 
 void prepare_run_folder(const fs::path& folder, const Case& c) {
   fs::create_directories(folder);
   clear_run_folder(folder);
+  // the files the case reads (motion series), under the names its resolved case.toml gives them
+  for (const auto& input : c.inputs)
+    fs::copy_file(input.source, folder / input.name, fs::copy_options::overwrite_existing);
   write_file_atomically(folder / "case.toml", c.resolved_toml);
 }
 
@@ -237,6 +257,7 @@ RunSummary execute(Case& c, const fs::path& folder, bool quiet, std::vector<RunO
   summary.dummy = c.particles.count(ParticleKind::dummy);
   summary.rigid = c.particles.count(ParticleKind::rigid);
   summary.radii = radius_facts(c.run.step);
+  summary.wave_makers = c.wave_makers;
   summary.result.status = "running";
   write_summary(folder / "summary.json", summary);
 

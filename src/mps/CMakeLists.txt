@@ -14,10 +14,12 @@ add_library(mps_lib STATIC
   time/run_monitor.cpp
   sensors/time_series.cpp
   cases/geometry.cpp
+  cases/wall_motion_check.cpp
   io/atomic_file.cpp
   io/case_reader.cpp
   io/read_geometry.cpp
   io/read_sensors.cpp
+  io/series_file.cpp
   io/run_output.cpp
   io/vtu_writer.cpp
   ${build_info_cpp})

@@ -170,6 +170,88 @@ class CommandLine(unittest.TestCase):
         self.assertEqual(checks["first_wall_entry"]["step"], 5)
         self.assertIn("'left'", checks["first_wall_entry"]["where"])
 
+    PISTON_TANK = ("[particles]\nspacing = 0.02\n[time]\ndt = 2e-3\nend = {end}\noutput_interval = 0.1\n"
+                   "[[geometry.wall]]\nname = \"floor\"\ntype = \"polyline\"\npoints = [[{back}, 0.0], [1.0, 0.0], [1.0, 0.4]]\n"
+                   "[[geometry.wall]]\nname = \"piston\"\ntype = \"polyline\"\npoints = [[0.0, 0.4], [0.0, 0.0]]\n"
+                   "[geometry.wall.motion]\n{motion}\n"
+                   "[[geometry.fluid]]\nmin = [0.0, 0.0]\nmax = [1.0, 0.2]\n"
+                   "[[sensor]]\nname = \"g\"\ntype = \"water_level\"\nx = 0.5\n{sensors}")
+
+    def piston_case(self, motion, end="0.2", back="-0.2", sensors=""):
+        self.cases = getattr(self, "cases", 0) + 1
+        case = os.path.join(self.tmp, f"piston{self.cases}.toml")
+        with open(case, "w") as f:
+            f.write(self.PISTON_TANK.format(end=end, back=back, motion=motion, sensors=sensors))
+        return case
+
+    def test_wave_makers_are_checked_before_anything_runs(self):
+        sine = 'type = "translation"\nlaw = "sine"\namplitude = 0.02\nperiod = 1.0'
+        with open(os.path.join(self.tmp, "bad.csv"), "w") as f:
+            f.write("t,x\n0,0\n0.1,0.001\n0.1,0.002\n")
+        with open(os.path.join(self.tmp, "text.csv"), "w") as f:
+            f.write("# a comment\nt,x\n0,0\n0.1,zero\n")
+        with open(os.path.join(self.tmp, "short.csv"), "w") as f:
+            f.write("t,x\n0,0\n0.1,0.001\n")
+        cases = [
+            (self.piston_case('type = "translation"\nlaw = "series"\nfile = "nowhere.csv"'),
+             "geometry.wall[1].motion.file", "nowhere.csv: cannot be read"),
+            (self.piston_case('type = "translation"\nlaw = "series"\nfile = "bad.csv"'),
+             "geometry.wall[1].motion.file", "bad.csv, line 4: t = 0.1 s does not increase"),
+            (self.piston_case('type = "translation"\nlaw = "series"\nfile = "text.csv"'),
+             "geometry.wall[1].motion.file", "text.csv, line 4: not 2 numbers"),
+            (self.piston_case('type = "translation"\nlaw = "series"\nfile = "short.csv"'),
+             "geometry.wall[1].motion.file", "ends at t = 0.1 s, before the end of the run"),
+            (self.piston_case(sine.replace("period = 1.0", "period = -1.0")),
+             "geometry.wall[1].motion.period", "must be greater than 0"),
+            (self.piston_case('type = "translation"\nlaw = "wave"\nheight = -0.01\nperiod = 1.0'),
+             "geometry.wall[1].motion.height", "must be greater than 0"),
+            (self.piston_case('type = "translation"\nlaw = "wave"\nheight = 0.18\nperiod = 1.0'),
+             "geometry.wall[1].motion.height", "such a wave breaks"),
+            (self.piston_case('type = "rotation"\nhinge = [0.5, 0.0]\nlaw = "sine"\namplitude = 5.0\nperiod = 1.0'),
+             "geometry.wall[1].motion.hinge", "from the wall's surface"),
+            (self.piston_case(sine.replace("0.02", "0.15"), back="-0.1"),
+             "geometry.wall[1].motion", "leaves the wall it rests on"),
+            (self.piston_case(sine.replace("0.02", "0.15"), back="-0.4",
+                              sensors='[[geometry.wall]]\nname = "back"\ntype = "polyline"\n'
+                                      'points = [[-0.12, 0.4], [-0.12, 0.0]]\n'),
+             "geometry.wall[1].motion", "meets wall 'back'"),
+            (self.piston_case(sine, sensors='[[sensor]]\nname = "p"\ntype = "wall_pressure"\nwall = "wal"\nheight = 0.1\n'),
+             "sensor[1].wall", 'no wall is named "wal"'),
+        ]
+        for case, key, words in cases:
+            for command in ("check", "run"):
+                out = os.path.join(self.tmp, "never")
+                r = mps(command, case, *(["--out", out] if command == "run" else []))
+                self.assertEqual(r.returncode, 2, (key, r.stdout, r.stderr))
+                self.assertIn(f"{key}: ", r.stderr, key)
+                self.assertIn(words, r.stderr, key)
+                self.assertFalse(os.path.exists(out))
+        # a good one prints what linear theory expects of it
+        r = mps("check", self.piston_case(sine))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("wave maker  'piston' (geometry.wall[1]) (piston, sine): T = 1 s", r.stdout)
+        self.assertIn("stroke S = 0.04 m", r.stdout)
+
+    def test_a_series_motion_is_kept_in_the_run_folder_and_repeats(self):
+        with open(os.path.join(self.tmp, "stroke.csv"), "w") as f:
+            f.write("# piston displacement\nt,x_m\n")
+            for k in range(31):
+                f.write(f"{0.01 * k},{-0.01 * (0.01 * k) ** 0.5}\n")
+        case = self.piston_case('type = "translation"\nlaw = "series"\nfile = "stroke.csv"', end="0.1",
+                                sensors='[[sensor]]\nname = "fx"\ntype = "wall_force"\nwall = "piston"\ncomponent = "fx"\n')
+        first = os.path.join(self.tmp, "first")
+        r = mps("run", case, "--out", first, "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(os.path.exists(os.path.join(first, "motion_wall1_stroke.csv")))
+        with open(os.path.join(first, "case.toml")) as f:
+            self.assertIn("motion_wall1_stroke.csv", f.read())
+        again = os.path.join(self.tmp, "again")
+        r = mps("run", os.path.join(first, "case.toml"), "--out", again, "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        a, b = mps_results.read_sensors(first), mps_results.read_sensors(again)
+        self.assertEqual(a["fx"].tolist(), b["fx"].tolist())
+        self.assertGreater(abs(a["fx"][-1]), 0)  # the piston pushes water
+
     def test_progress_lines_when_not_a_terminal(self):
         r = mps("run", DAM, "--out", os.path.join(self.tmp, "p"), "--set", "time.end=0.006")
         self.assertEqual(r.returncode, 0, r.stderr)

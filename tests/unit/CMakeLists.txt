@@ -2,7 +2,8 @@ add_executable(mps_unit_tests
   core/particle_set_test.cpp
   core/parallel_test.cpp
   core/load_balance_test.cpp
-  boundary/wall_surface_test.cpp
+  boundary/wall_test.cpp
+  boundary/wave_maker_test.cpp
   time/run_monitor_test.cpp
   neighbors/neighbors_test.cpp
   operators/operators_test.cpp

@@ -13,8 +13,10 @@ DATA = os.path.join(ROOT, "data")  # measured data the project carries (each fol
 import mps_results  # noqa: E402  (after the path is set)
 
 
-def arguments(description):
+def arguments(description, quick=False):
     p = argparse.ArgumentParser(description=description)
+    if quick:
+        p.add_argument("--quick", action="store_true", help="the coarse version for CI")
     p.add_argument("--mps", default=os.path.join(ROOT, "build", "mps"), help="the solver executable")
     p.add_argument("--out", required=True, help="folder for the run and the plots")
     p.add_argument("--threads", default="2")
@@ -86,7 +88,11 @@ def snapshot_panels(folder, times, title, path, xlim=None, ylim=None, columns=4)
     snaps = mps_results.snapshots(folder)
     stamps = np.array([t for t, _ in snaps])
     rows = (len(times) + columns - 1) // columns
-    fig, axes = plt.subplots(rows, columns, figsize=(3.4 * columns, 3.2 * rows + 0.6), squeeze=False)
+    # panels as wide as the region is: square tanks side by side, long flumes one above the other
+    aspect = (ylim[1] - ylim[0]) / (xlim[1] - xlim[0]) if xlim and ylim else 1.0
+    width = 3.4 if aspect > 0.5 else 12.0 / columns
+    fig, axes = plt.subplots(rows, columns, figsize=(width * columns, (width * aspect + 0.9) * rows + 0.6),
+                             squeeze=False)
     picked = [snaps[int(np.argmin(np.abs(stamps - t)))] for t in times]
     fluid_p = [mps_results.read_vtu(p) for _, p in picked]
     top = max(1.0, max(float(np.percentile(s["pressure"][s["kind"] == 0], 99)) for s in fluid_p))
@@ -106,8 +112,8 @@ def snapshot_panels(folder, times, title, path, xlim=None, ylim=None, columns=4)
     for ax in list(axes.flat)[len(picked):]:
         ax.axis("off")
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout(rect=(0, 0, 0.93, 1))
-    bar = fig.add_axes((0.94, 0.15, 0.015, 0.7))
+    fig.tight_layout(rect=(0, 0, 0.9, 1))
+    bar = fig.add_axes((0.915, 0.15, 0.015, 0.7))
     fig.colorbar(im, cax=bar, label="p [Pa] (fluid; walls grey)")
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -148,3 +154,85 @@ def check_run_holds(c, summary, sensors, label="", speed_sensor="max_speed", set
     c.check(f"{prefix}fluid lost", f"{lost} ({100 * lost / fluid:.2f}%)", lost <= 0.01 * fluid, "<= 1%")
     c.check(f"{prefix}fluid lost through a wall (the rest went over the walls)", checks["lost"]["through_walls"],
             checks["lost"]["through_walls"] == 0, "0")
+
+
+def waves(t, eta, period, hysteresis, smooth=1 / 20):
+    """The waves of a gauge record, counted by zero up-crossings: the record (NaN samples dropped) is smoothed by a
+    centred moving average over `smooth` times the period, an up-crossing is where the smoothed record rises through
+    zero after it has been below -`hysteresis` [m] and before it gets above +`hysteresis` (particle jitter makes
+    spurious short waves otherwise), and each wave runs from one up-crossing to the next. Its height is the largest
+    minus the smallest raw sample between them, its period the time between them. Returns (start, end, height)."""
+    import numpy as np
+    ok = np.isfinite(eta)
+    t, eta = np.asarray(t)[ok], np.asarray(eta)[ok]
+    if len(t) < 3:
+        return []
+    step = float(np.median(np.diff(t)))
+    width = max(1, int(round(smooth * period / step)))
+    smoothed = np.convolve(eta, np.ones(width) / width, mode="same")
+    crossings, armed, last_zero = [], False, None
+    for k in range(1, len(t)):
+        if smoothed[k] < -hysteresis:
+            armed = True
+        if smoothed[k - 1] < 0 <= smoothed[k]:
+            # where the smoothed record passes zero, by linear interpolation
+            last_zero = t[k - 1] + (t[k] - t[k - 1]) * (-smoothed[k - 1]) / (smoothed[k] - smoothed[k - 1])
+        if armed and smoothed[k] > hysteresis and last_zero is not None:
+            crossings.append(last_zero)
+            armed = False
+    out = []
+    for a, b in zip(crossings, crossings[1:]):
+        inside = (t >= a) & (t < b)
+        if inside.any():
+            out.append((a, b, float(eta[inside].max() - eta[inside].min())))
+    return out
+
+
+def waves_between(t, eta, period, hysteresis, start, end):
+    """The waves of `waves` that lie within [start, end] [s]."""
+    return [w for w in waves(t, eta, period, hysteresis) if w[0] >= start and w[1] <= end]
+
+
+def flume_gauges(case, summary, sensors, hysteresis_fraction=0.05):
+    """The regular waves at each water_level gauge of a flume whose first wave maker has a period: the waves that
+    lie between one period after the wave group's front reaches the gauge (x / c_g) and the return of the beach's
+    reflection from the shoreline (the still water's far end, x_s: (2 x_s - x) / c_g) or the end of the run.
+    Returns (theory, rows) with theory the summary's wave maker and one row per gauge: name, x, window, waves, mean
+    height, mean period."""
+    import numpy as np
+    theory = summary["wave_makers"][0]
+    period, cg, height = theory["period"], theory["group_velocity"], theory["height"]
+    shore = max(block["max"][0] for block in case["geometry"]["fluid"])
+    t = sensors["t"]
+    rows = []
+    for s in case["sensor"]:
+        if s["type"] != "water_level":
+            continue
+        x = s["x"]
+        start, end = x / cg + period, min(float(t[-1]), (2 * shore - x) / cg)
+        w = waves_between(t, sensors[s["name"]], period, hysteresis_fraction * height, start, end)
+        rows.append(dict(name=s["name"], x=x, start=start, end=end, waves=w,
+                         height=float(np.mean([h for _, _, h in w])) if w else float("nan"),
+                         period=float(np.mean([b - a for a, b, _ in w])) if w else float("nan")))
+    return theory, rows
+
+
+def plot_flume(path, title, sensors, theory, rows):
+    """The gauges' records with their counted windows shaded and the linear theory's crest and trough marked."""
+    plt = pyplot()
+    fig, axes = plt.subplots(len(rows), 1, figsize=(11, 2.3 * len(rows)), sharex=True, squeeze=False)
+    for ax, r in zip(axes[:, 0], rows):
+        ax.plot(sensors["t"], sensors[r["name"]], lw=0.8, label=f"{r['name']} (x = {r['x']:g} m)")
+        ax.axvspan(r["start"], r["end"], color="0.92", zorder=0, label="waves counted")
+        for sign in (1, -1):
+            ax.axhline(sign * theory["height"] / 2, color="r", ls="--", lw=0.7,
+                       label=f"linear theory H = {theory['height']:.4f} m" if sign > 0 else None)
+        ax.set_ylabel("elevation [m]")
+        ax.legend(fontsize=7, loc="lower left", ncol=3)
+        ax.set_title(f"{r['name']}: mean H = {r['height']:.4f} m over {len(r['waves'])} waves, mean T = "
+                     f"{r['period']:.3f} s", fontsize=9)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

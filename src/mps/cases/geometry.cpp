@@ -61,6 +61,37 @@ Vec<2> solid_normal(const Vec<2>& tangent, bool solid_on_right) {
   return solid_on_right ? Vec<2>(tangent[1], -tangent[0]) : Vec<2>(-tangent[1], tangent[0]);
 }
 
+/// The layers' particles that fill a corner where a wall traced along `ta` turns to `tb`, when the solid side
+/// is convex there: the lattice block for a right angle, arcs of each layer's radius otherwise.
+void fill_corner(const Vec<2>& corner, const Vec<2>& ta, const Vec<2>& tb, bool solid_on_right, int layers,
+                 Real l0, std::vector<LayeredPoint>& out) {
+  const Real turn = ta[0] * tb[1] - ta[1] * tb[0];  // > 0: left turn
+  const bool convex_solid = solid_on_right ? turn > 1e-12 : turn < -1e-12;
+  if (!convex_solid) return;
+  const Vec<2> na = solid_normal(ta, solid_on_right), nb = solid_normal(tb, solid_on_right);
+  const Real angle = std::acos(std::clamp(na.dot(nb), Real(-1), Real(1)));
+  if (std::abs(angle - pi / 2) < 1e-3) {
+    // a right angle: the square block of the lattice
+    for (int i = 0; i < layers; ++i)
+      for (int j = 0; j < layers; ++j)
+        out.push_back({corner + (i + 0.5) * l0 * na + (j + 0.5) * l0 * nb, std::max(i, j)});
+    return;
+  }
+  // any other angle: arcs of each layer's radius between the two normals
+  for (int m = 0; m < layers; ++m) {
+    const Real radius = (m + 0.5) * l0;
+    const int count = static_cast<int>(std::lround(radius * angle / l0));
+    for (int k = 0; k < count; ++k) {
+      const Real phi = angle * (k + 0.5) / count;
+      // rotate na towards nb by phi
+      const Real sign = (na[0] * nb[1] - na[1] * nb[0]) >= 0 ? 1 : -1;
+      const Vec<2> dir(std::cos(phi) * na[0] - sign * std::sin(phi) * na[1],
+                       sign * std::sin(phi) * na[0] + std::cos(phi) * na[1]);
+      out.push_back({corner + radius * dir, m});
+    }
+  }
+}
+
 /// Particles of one wall: each segment's layers, plus the corner fill where the solid side is convex.
 std::vector<LayeredPoint> wall_points(const WallPolyline& w, Real l0) {
   std::vector<LayeredPoint> out;
@@ -84,33 +115,8 @@ std::vector<LayeredPoint> wall_points(const WallPolyline& w, Real l0) {
     const std::size_t in = (v + n_segments - 1) % n_segments, outs = v % n_segments;
     const auto [a0, a1] = segment(in);
     const auto [b0, b1] = segment(outs);
-    const Vec<2> ta = (a1 - a0).normalized(), tb = (b1 - b0).normalized();
-    const Real turn = ta[0] * tb[1] - ta[1] * tb[0];  // > 0: left turn
-    const bool convex_solid = w.solid_on_right ? turn > 1e-12 : turn < -1e-12;
-    if (!convex_solid) continue;
-    const Vec<2> na = solid_normal(ta, w.solid_on_right), nb = solid_normal(tb, w.solid_on_right);
-    const Vec<2> corner = w.points[v];
-    const Real angle = std::acos(std::clamp(na.dot(nb), Real(-1), Real(1)));
-    if (std::abs(angle - pi / 2) < 1e-3) {
-      // a right angle: the square block of the lattice
-      for (int i = 0; i < layers; ++i)
-        for (int j = 0; j < layers; ++j)
-          out.push_back({corner + (i + 0.5) * l0 * na + (j + 0.5) * l0 * nb, std::max(i, j)});
-    } else {
-      // any other angle: arcs of each layer's radius between the two normals
-      for (int m = 0; m < layers; ++m) {
-        const Real radius = (m + 0.5) * l0;
-        const int count = static_cast<int>(std::lround(radius * angle / l0));
-        for (int k = 0; k < count; ++k) {
-          const Real phi = angle * (k + 0.5) / count;
-          // rotate na towards nb by phi
-          const Real sign = (na[0] * nb[1] - na[1] * nb[0]) >= 0 ? 1 : -1;
-          const Vec<2> dir(std::cos(phi) * na[0] - sign * std::sin(phi) * na[1],
-                           sign * std::sin(phi) * na[0] + std::cos(phi) * na[1]);
-          out.push_back({corner + radius * dir, m});
-        }
-      }
-    }
+    fill_corner(w.points[v], (a1 - a0).normalized(), (b1 - b0).normalized(), w.solid_on_right, layers, l0,
+                out);
   }
   return out;
 }
@@ -158,7 +164,24 @@ ParticleSet<2> build_particles(const Geometry& geometry, Real l0) {
   Vec<2> wall_lower = Vec<2>::Constant(std::numeric_limits<Real>::max());
   Vec<2> wall_upper = Vec<2>::Constant(std::numeric_limits<Real>::lowest());
   for (std::size_t k = 0; k < geometry.walls.size(); ++k) {
-    for (const auto& point : wall_points(geometry.walls[k], l0)) {
+    std::vector<LayeredPoint> points = wall_points(geometry.walls[k], l0);
+    // where an open wall ends at the start of a later one (a floor and a wall built apart, so that each has
+    // its name and sensors), their corner is filled as a polyline's would be; it belongs to the earlier wall
+    const WallPolyline& a = geometry.walls[k];
+    for (std::size_t j = k + 1; j < geometry.walls.size() && !a.closed && !a.moving; ++j) {
+      const WallPolyline& b = geometry.walls[j];
+      if (b.closed || b.moving || b.solid_on_right != a.solid_on_right) continue;
+      const auto joint = [&](const WallPolyline& first, const WallPolyline& second) {
+        if ((first.points.back() - second.points.front()).norm() > 1e-9 * std::max<Real>(1, l0)) return;
+        const auto n = first.points.size();
+        fill_corner(first.points.back(), (first.points[n - 1] - first.points[n - 2]).normalized(),
+                    (second.points[1] - second.points[0]).normalized(), a.solid_on_right,
+                    a.wall_layers + a.dummy_layers, l0, points);
+      };
+      joint(a, b);
+      joint(b, a);
+    }
+    for (const auto& point : points) {
       if (!taken.insert(point.x)) continue;
       const auto kind =
           point.layer < geometry.walls[k].wall_layers ? ParticleKind::wall : ParticleKind::dummy;

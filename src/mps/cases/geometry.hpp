@@ -24,6 +24,7 @@ struct WallPolyline {
   bool solid_on_right = true;  ///< solid side, looking along the polyline from one vertex to the next
   int wall_layers = 1;
   int dummy_layers = 2;
+  bool moving = false;  ///< a wave maker: its ends are not joined to the walls they touch
 };
 
 struct Geometry {
@@ -36,9 +37,10 @@ WallPolyline box_wall(const Vec<2>& lower, const Vec<2>& upper, bool open_top, i
                       int dummy_layers);
 
 /// The particles of the geometry at spacing l0 [m]: walls first (group = wall index), then fluid (group =
-/// block index). Coincident wall particles of different walls or corners are merged; overlapping fluid blocks
-/// are merged. Throws InputError (keys "geometry.fluid[k]" / "geometry.wall[k]") for fluid that overlaps a
-/// wall, lies outside the walls, or blocks that hold no particle.
+/// block index). Coincident wall particles of different walls or corners are merged (into the earlier wall);
+/// where an open wall ends where a later one starts (or the reverse), their corner is filled as a polyline's;
+/// overlapping fluid blocks are merged. Throws InputError (keys "geometry.fluid[k]" / "geometry.wall[k]") for
+/// fluid that overlaps a wall, lies outside the walls, or blocks that hold no particle.
 ParticleSet<2> build_particles(const Geometry& geometry, Real l0);
 
 }  // namespace mps

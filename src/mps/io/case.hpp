@@ -19,6 +19,28 @@ struct SchemeName {
   std::string scheme;  ///< e.g. "P-PND-DF-HG", or "custom" when the parts match none of the six
 };
 
+/// What a wave maker of the case makes by linear theory (method.md section 7), for `mps check` and the
+/// summary.
+struct WaveMakerFacts {
+  std::string wall;          ///< the wall's label
+  std::string motion;        ///< "piston" or "flap"
+  std::string law;           ///< "sine", "wave" or "series"
+  Real period = 0;           ///< [s] (sine and wave)
+  Real depth = 0;            ///< still-water depth at the wave maker [m]
+  Real hinge_height = 0;     ///< of a flap's hinge above the floor [m]
+  Real stroke = 0;           ///< S: twice the amplitude of the displacement at the still-water level [m]
+  Real angle_amplitude = 0;  ///< a flap's [rad]
+  Real kh = 0, wavelength = 0, group_velocity = 0;
+  Real height = 0;  ///< the wave height linear theory expects [m]
+};
+
+/// A file the case reads (a motion's series), copied into the run folder so that its case.toml repeats the
+/// run.
+struct InputFile {
+  std::filesystem::path source;
+  std::string name;  ///< its name in the run folder
+};
+
 struct Case {
   std::string name;
   std::string description;
@@ -28,7 +50,9 @@ struct Case {
   Geometry geometry;
   RunSettings<2> run;
   OutputSettings output;
-  ParticleSet<2> particles;   ///< built from the geometry
+  ParticleSet<2> particles;  ///< built from the geometry
+  std::vector<WaveMakerFacts> wave_makers;
+  std::vector<InputFile> inputs;
   std::string resolved_toml;  ///< the case with every default filled in and every override applied
   std::string resolved_json;  ///< the same, as JSON
 };

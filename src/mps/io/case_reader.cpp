@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "mps/cases/wall_motion_check.hpp"
 #include "mps/core/error.hpp"
 #include "mps/io/case.hpp"
 #include "mps/io/case_sections.hpp"
@@ -259,6 +260,13 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
     if (where && !inside(where->second))
       problems.push_back({fmt::format("sensor[{}].{}", k, where->first), "lies outside the domain"});
   }
+  // the wall sensors' particles, from the particles as built
+  for (std::size_t k = 0; k < c.run.sensors.size(); ++k)
+    if (const std::string why = prepare<2>(c.run.sensors[k], c.particles, c.run.walls, l0); !why.empty())
+      problems.push_back({fmt::format("sensor[{}]", k), why});
+  // the wave makers' motions against the tank, over the whole run
+  for (auto& problem : check_wall_motions(c.particles, c.run.walls, c.run.time.end, l0))
+    problems.push_back(std::move(problem));
   // the speed bound: three times the free-fall speed over the height of the water, sqrt(2 g H)
   {
     Real low = INFINITY, high = -INFINITY;

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <set>
 #include <string>
@@ -7,10 +8,129 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "mps/boundary/wave_theory.hpp"
 #include "mps/core/error.hpp"
 #include "mps/io/case_sections.hpp"
+#include "mps/io/series_file.hpp"
 
 namespace mps::io {
+
+namespace {
+
+constexpr Real degree = std::numbers::pi / 180;
+
+/// The [geometry.wall.motion] table of wall k: a translation or a rotation by a sine, a target wave or a
+/// series.
+void read_motion(TableReader m, Case& c, Wall<2>& wall, std::size_t k) {
+  const Real l0 = c.run.step.spacing > 0 ? c.run.step.spacing : 1;
+  WallMotion<2> motion;
+  WaveMakerFacts facts;
+  facts.wall = wall.label();
+  motion.kind = m.choice<WallMotion<2>::Kind>(
+      "type", std::nullopt,
+      {{"translation", WallMotion<2>::Kind::translation}, {"rotation", WallMotion<2>::Kind::rotation}});
+  const bool rotation = motion.kind == WallMotion<2>::Kind::rotation;
+  facts.motion = rotation ? "flap" : "piston";
+  Real lowest = INFINITY, highest_water = -INFINITY;
+  for (const auto& x : wall.points) lowest = std::min(lowest, x[1]);
+  for (const auto& block : c.geometry.fluid) highest_water = std::max(highest_water, block.upper[1]);
+  Real unit = 1, sign = 1;  // of a rotation's angles, and + for counter-clockwise
+  if (rotation) {
+    motion.hinge = m.point("hinge", std::nullopt);
+    sign = m.boolean("clockwise", false) ? -1 : 1;
+    unit = m.choice<Real>("angle_unit", "deg", {{"deg", degree}, {"rad", 1.0}});
+    const Real off = distance_to(wall, motion.hinge);
+    if (m.has("hinge") && wall.points.size() >= 2 && off > l0)
+      m.problem("hinge",
+                fmt::format("is {:.3g} m from the wall's surface: a flap turns about a point on itself "
+                            "(within l0 = {:g} m)",
+                            off, l0));
+    facts.hinge_height = std::max<Real>(0, motion.hinge[1] - lowest);
+  } else {
+    const Vec<2> d = m.point("direction", Vec<2>::UnitX());
+    if (!(d.norm() > 0))
+      m.problem("direction", "must not be zero");
+    else
+      motion.direction = d.normalized();
+  }
+  enum class Law { sine, wave, series };
+  const Law law =
+      m.choice<Law>("law", std::nullopt, {{"sine", Law::sine}, {"wave", Law::wave}, {"series", Law::series}});
+  facts.law = law == Law::sine ? "sine" : law == Law::wave ? "wave" : "series";
+  const Real g = c.run.step.gravity.norm();
+  facts.depth =
+      m.number("depth", std::isfinite(highest_water - lowest) ? highest_water - lowest : 1.0, positive);
+  const Real arm = facts.depth - facts.hinge_height;  // a flap's length below the still-water level
+  if (rotation && !(arm > 0))
+    m.problem("hinge", fmt::format("lies at or above the still-water level (depth {:g} m): nothing to push",
+                                   facts.depth));
+  if (law == Law::series) {
+    const std::string file = m.text("file", std::nullopt);
+    const std::filesystem::path path = c.source.parent_path() / file;
+    std::string error;
+    const Series s = m.has("file") ? read_series(path, m.text("column", ""), error) : Series{};
+    if (m.has("file") && !error.empty()) m.problem("file", error);
+    if (!s.times.empty()) {
+      if (s.times.front() > 0)
+        m.problem("file", fmt::format("{}: starts at t = {:g} s; the run starts at 0", path.string(),
+                                      s.times.front()));
+      if (s.times.back() < c.run.time.end)
+        m.problem("file", fmt::format("{}: ends at t = {:g} s, before the end of the run (time.end = {:g} s)",
+                                      path.string(), s.times.back(), c.run.time.end));
+      motion.law.form = MotionLaw::Form::series;
+      motion.law.times = s.times;
+      for (Real v : s.values) motion.law.values.push_back(sign * unit * v);
+      // the run folder keeps a copy, which its case.toml names
+      const std::string name = fmt::format("motion_wall{}_{}", k, path.filename().string());
+      c.inputs.push_back({path, name});
+      m.set("file", name);
+      m.set("column", s.column);
+    }
+  } else {
+    const Real period = m.number("period", std::nullopt, positive);
+    motion.law.omega = period > 0 ? 2 * std::numbers::pi / period : 0;
+    motion.law.phase = m.number("phase", 0.0);
+    motion.law.ramp = m.number("ramp", 0.0, non_negative);
+    facts.period = period;
+    if (period > 0 && g > 0 && facts.depth > 0 && arm > 0) {
+      const LinearWave wave(period, facts.depth, g);
+      const Real per_stroke = rotation ? flap_height_per_stroke(wave.k, facts.depth, facts.hinge_height)
+                                       : piston_height_per_stroke(wave.kh());
+      facts.kh = wave.kh();
+      facts.wavelength = wave.length();
+      facts.group_velocity = wave.group_velocity();
+      if (law == Law::wave) {
+        facts.height = m.number("height", std::nullopt, positive);
+        facts.stroke = facts.height / per_stroke;
+        if (facts.height / wave.length() > 1.0 / 7)
+          m.problem("height", fmt::format("H / L = {:.3g} is above 1/7 (L = {:.3g} m): such a wave breaks",
+                                          facts.height / wave.length(), wave.length()));
+        if (facts.height / facts.depth > 0.78)
+          m.problem("height", fmt::format("H / h = {:.3g} is above 0.78 (h = {:g} m): such a wave breaks",
+                                          facts.height / facts.depth, facts.depth));
+      } else {
+        const Real amplitude = m.number("amplitude", std::nullopt, positive) * unit;
+        facts.stroke = rotation ? 2 * arm * std::tan(amplitude) : 2 * amplitude;
+        facts.height = facts.stroke * per_stroke;
+      }
+      if (rotation) {
+        facts.angle_amplitude = std::atan(facts.stroke / (2 * arm));
+        motion.law.amplitude = sign * facts.angle_amplitude;
+      } else {
+        motion.law.amplitude = facts.stroke / 2;
+      }
+    } else {
+      if (law == Law::wave) m.number("height", std::nullopt, positive);
+      if (law == Law::sine) m.number("amplitude", std::nullopt, positive);
+      if (!(g > 0)) m.problem("law", "needs gravity (the linear theory of the wave maker)");
+    }
+  }
+  m.finish();
+  wall.motion = motion;
+  c.wave_makers.push_back(facts);
+}
+
+}  // namespace
 
 void read_geometry(TableReader g, Case& c) {
   auto fluid = g.tables("fluid");
@@ -28,7 +148,7 @@ void read_geometry(TableReader g, Case& c) {
   auto walls = g.tables("wall");
   for (std::size_t k = 0; k < walls.size(); ++k) {
     auto& w = walls[k];
-    WallSurface<2> surface;
+    Wall<2> surface;
     surface.key = fmt::format("geometry.wall[{}]", k);
     if (w.has("name")) {
       surface.name = w.text("name", std::nullopt);
@@ -60,10 +180,12 @@ void read_geometry(TableReader g, Case& c) {
           break;
         }
     }
-    w.finish();
     surface.points = line.points;
     surface.closed = line.closed;
     surface.solid_on_right = line.solid_on_right;
+    if (w.has("motion")) read_motion(w.table("motion"), c, surface, k);
+    line.moving = surface.motion.has_value();
+    w.finish();
     c.run.walls.push_back(std::move(surface));
     c.geometry.walls.push_back(line);
   }

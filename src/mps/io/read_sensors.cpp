@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <set>
 #include <string>
@@ -24,12 +25,29 @@ void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
     else if (!names.insert(s.name).second)
       r.problem("name", fmt::format("\"{}\" is used by another sensor", s.name));
   }
-  enum class Type { pressure, water_level, front, fluid_speed };
+  enum class Type { pressure, water_level, front, fluid_speed, wall_pressure, wall_force };
   const Type type = r.choice<Type>("type", std::nullopt,
                                    {{"pressure", Type::pressure},
                                     {"water_level", Type::water_level},
                                     {"front", Type::front},
-                                    {"fluid_speed", Type::fluid_speed}});
+                                    {"fluid_speed", Type::fluid_speed},
+                                    {"wall_pressure", Type::wall_pressure},
+                                    {"wall_force", Type::wall_force}});
+  // a wall sensor names its wall
+  const auto wall_index = [&]() -> std::int32_t {
+    const std::string name = r.text("wall", std::nullopt);
+    for (std::size_t k = 0; k < c.run.walls.size(); ++k)
+      if (!c.run.walls[k].name.empty() && c.run.walls[k].name == name) return static_cast<std::int32_t>(k);
+    if (r.has("wall")) {
+      std::string known;
+      for (const auto& w : c.run.walls)
+        if (!w.name.empty()) known += (known.empty() ? "\"" : ", \"") + w.name + "\"";
+      r.problem("wall", fmt::format("no wall is named \"{}\" ({})", name,
+                                    known.empty() ? "no wall has a name: give one in [[geometry.wall]]"
+                                                  : "the named walls: " + known));
+    }
+    return -1;
+  };
   switch (type) {
     case Type::pressure: {
       PressureProbe<2> probe;
@@ -73,6 +91,36 @@ void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
     }
     case Type::fluid_speed: {
       s.kind = FluidSpeedSensor{r.choice<bool>("statistic", "rms", {{"rms", false}, {"max", true}})};
+      break;
+    }
+    case Type::wall_pressure: {
+      WallPressureProbe<2> probe;
+      probe.wall = wall_index();
+      probe.height = r.number("height", std::nullopt);
+      probe.radius = r.number("radius", 1.5 * l0, positive);
+      s.kind = probe;
+      break;
+    }
+    case Type::wall_force: {
+      WallForce<2> force;
+      force.wall = wall_index();
+      force.component = r.choice<WallForce<2>::Component>("component", std::nullopt,
+                                                          {{"fx", WallForce<2>::Component::fx},
+                                                           {"fy", WallForce<2>::Component::fy},
+                                                           {"moment", WallForce<2>::Component::moment}});
+      // the moment's point, at rest: by default the wall's lowest surface point (a wall's foot, a flap's
+      // hinge)
+      Vec<2> foot = Vec<2>::Zero();
+      if (force.wall >= 0) {
+        const auto& points = c.run.walls[force.wall].points;
+        foot = *std::min_element(points.begin(), points.end(),
+                                 [](const Vec<2>& a, const Vec<2>& b) { return a[1] < b[1]; });
+        if (c.run.walls[force.wall].motion &&
+            c.run.walls[force.wall].motion->kind == WallMotion<2>::Kind::rotation)
+          foot = c.run.walls[force.wall].motion->hinge;
+      }
+      force.about = r.point("about", foot);
+      s.kind = force;
       break;
     }
   }

@@ -130,6 +130,20 @@ void write_summary(const std::filesystem::path& path, const RunSummary& s) {
     radii.insert(
         radius.name,
         toml::table{{"radius_l0", radius.radius_l0}, {"n0", radius.n0}, {"lambda_l0sq", radius.lambda_l0sq}});
+  toml::array wave_makers;
+  for (const auto& w : s.wave_makers)
+    wave_makers.push_back(toml::table{{"wall", w.wall},
+                                      {"motion", w.motion},
+                                      {"law", w.law},
+                                      {"period", w.period},
+                                      {"depth", w.depth},
+                                      {"hinge_height", w.hinge_height},
+                                      {"stroke", w.stroke},
+                                      {"angle_amplitude", w.angle_amplitude},
+                                      {"kh", w.kh},
+                                      {"wavelength", w.wavelength},
+                                      {"group_velocity", w.group_velocity},
+                                      {"height", w.height}});
   toml::table settings;
   try {
     settings = toml::parse(s.resolved_toml);
@@ -177,6 +191,7 @@ void write_summary(const std::filesystem::path& path, const RunSummary& s) {
       {"collisions", static_cast<int64_t>(r.collisions)},
       {"neighbor_list_builds", r.list_builds},
       {"reference_values", radii},
+      {"wave_makers", wave_makers},
       {"settings", settings},
   };
   std::ostringstream out;
@@ -198,7 +213,7 @@ void clear_run_folder(const std::filesystem::path& folder) {
     const std::string name = entry.path().filename().string();
     const bool ours = (name.starts_with("particles_") && name.ends_with(".vtu")) || name == "particles.pvd" ||
                       name == "sensors.csv" || name == "solver.csv" || name == "summary.json" ||
-                      name == "case.toml" || name.ends_with(".png");
+                      name == "case.toml" || name.ends_with(".png") || name.starts_with("motion_wall");
     if (ours && entry.is_regular_file()) std::filesystem::remove(entry.path());
   }
 }

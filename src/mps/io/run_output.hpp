@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mps/io/case.hpp"
 #include "mps/io/vtu_writer.hpp"
 #include "mps/time/run_loop.hpp"
 
@@ -65,6 +66,7 @@ struct RunSummary {
     Real radius_l0 = 0, n0 = 0, lambda_l0sq = 0;
   };
   std::vector<Radius> radii;
+  std::vector<WaveMakerFacts> wave_makers;  ///< what linear theory expects of each wave maker
   RunResult result;
 };
 

@@ -3,11 +3,17 @@
 /// statistics. Each one is a value type; `measure` turns the particle state into one number in SI units.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <optional>
+#include <span>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "mps/boundary/wall.hpp"
 #include "mps/core/parallel.hpp"
 #include "mps/core/particle_set.hpp"
 
@@ -53,11 +59,114 @@ struct FluidSpeedSensor {
   bool maximum = false;
 };
 
+/// Mean pressure [Pa] on a wall around a point of its surface, moving with the wall: the wall particles of
+/// its first layer (kind wall, less than l0 behind the surface) within `radius` of the surface point at
+/// `height` at rest, chosen once from the particles as built. Dry rule: wall particles on the free surface
+/// have P = 0, so a probe whose particles are all dry reads 0.
+template <int Dim>
+struct WallPressureProbe {
+  std::int32_t wall = -1;               ///< index of the wall (its particles' group)
+  Real height = 0;                      ///< [m] at rest
+  Real radius = 0;                      ///< [m]
+  std::vector<std::uint8_t> is_member;  ///< by particle id
+  Index members = 0;
+};
+
+/// Force per unit span [N/m] or moment per unit span [N m/m] of the fluid pressure on a wall, from its
+/// first-layer wall particles: F = sum_i p_i A_i n_i, M = sum_i (x_i - x_ref) x (p_i A_i n_i)
+/// (counter-clockwise positive), n_i the unit normal of the wall's surface at the particle pointing into the
+/// solid, A_i the length of surface the particle stands for (its segment's length over its particle count; 0
+/// for the particles that fill a corner), both turned with the wall when it moves, like x_ref.
+template <int Dim>
+struct WallForce {
+  enum class Component { fx, fy, moment };
+  std::int32_t wall = -1;
+  Component component = Component::fx;
+  Vec<Dim> about = Vec<Dim>::Zero();      ///< x_ref at rest [m] (the moment)
+  std::optional<WallMotion<Dim>> motion;  ///< the wall's
+  std::vector<Real> area;                 ///< A_i by particle id [m] (0: not on the wall's first layer)
+  std::vector<Vec<Dim>> normal;           ///< n_i at rest by particle id
+};
+
 template <int Dim>
 struct Sensor {
   std::string name;
-  std::variant<PressureProbe<Dim>, WaterLevelGauge<Dim>, FrontSensor<Dim>, FluidSpeedSensor> kind;
+  std::variant<PressureProbe<Dim>, WaterLevelGauge<Dim>, FrontSensor<Dim>, FluidSpeedSensor,
+               WallPressureProbe<Dim>, WallForce<Dim>>
+      kind;
 };
+
+/// Chooses the particles of a wall sensor from the particles as built (rest positions; a wall's index is its
+/// particles' group); returns why it cannot ("" when it can). Other sensors need nothing.
+template <int Dim>
+std::string prepare(Sensor<Dim>& sensor, const ParticleSet<Dim>& p, std::span<const Wall<Dim>> walls,
+                    Real l0) {
+  if constexpr (Dim != 2) {
+    return std::holds_alternative<WallPressureProbe<Dim>>(sensor.kind) ||
+                   std::holds_alternative<WallForce<Dim>>(sensor.kind)
+               ? "wall sensors are 2D only"
+               : "";
+  } else {
+    const auto on_first_layer = [&](Index i, std::int32_t wall) {
+      return p.kind[i] == ParticleKind::wall && p.group[i] == wall &&
+             distance_to(walls[wall], p.position[i]) < l0;
+    };
+    if (auto* probe = std::get_if<WallPressureProbe<2>>(&sensor.kind)) {
+      const Wall<2>& w = walls[probe->wall];
+      // the surface point at the height: the first segment that spans it
+      std::optional<Vec<2>> point;
+      for (std::size_t s = 0; s < w.n_segments() && !point; ++s) {
+        const Vec<2> a = w.points[s], b = w.points[(s + 1) % w.points.size()];
+        if ((a[1] - probe->height) * (b[1] - probe->height) > 0 || a[1] == b[1]) continue;
+        point = a + (probe->height - a[1]) / (b[1] - a[1]) * (b - a);
+      }
+      if (!point)
+        return fmt::format("the surface of wall {} does not reach the height {:g} m", w.label(),
+                           probe->height);
+      probe->is_member.assign(p.size(), 0);
+      probe->members = 0;
+      for (Index i = 0; i < p.size(); ++i)
+        if (on_first_layer(i, probe->wall) && (p.position[i] - *point).norm() <= probe->radius) {
+          probe->is_member[p.id[i]] = 1;
+          ++probe->members;
+        }
+      if (probe->members == 0)
+        return fmt::format(
+            "no wall particle of wall {} within radius {:g} m of its surface at ({:.4g}, {:.4g}) m",
+            w.label(), probe->radius, (*point)[0], (*point)[1]);
+      return "";
+    }
+    if (auto* force = std::get_if<WallForce<2>>(&sensor.kind)) {
+      const Wall<2>& w = walls[force->wall];
+      force->motion = w.motion;
+      force->area.assign(p.size(), 0);
+      force->normal.assign(p.size(), Vec<2>::Zero());
+      Index members = 0;
+      for (Index i = 0; i < p.size(); ++i) {
+        if (!on_first_layer(i, force->wall)) continue;
+        // the segment the particle stands behind: the nearest one it projects onto
+        const Vec<2> x = p.position[i];
+        Real best = std::numeric_limits<Real>::infinity();
+        for (std::size_t s = 0; s < w.n_segments(); ++s) {
+          const Vec<2> a = w.points[s], e = w.points[(s + 1) % w.points.size()] - a;
+          const Real u = (x - a).dot(e) / e.squaredNorm();
+          if (!(u > 0 && u < 1)) continue;
+          const Real d = (a + u * e - x).norm();
+          if (!(d < best)) continue;
+          best = d;
+          const Vec<2> t = e.normalized();
+          force->normal[p.id[i]] = w.solid_on_right ? Vec<2>(t[1], -t[0]) : Vec<2>(-t[1], t[0]);
+          const Real length = e.norm();
+          force->area[p.id[i]] = length / std::max(1.0, std::round(length / l0));
+        }
+        members += force->area[p.id[i]] > 0;
+      }
+      if (members == 0) return fmt::format("wall {} has no first-layer wall particle", w.label());
+      return "";
+    }
+    return "";
+  }
+}
 
 namespace detail {
 template <class... F>
@@ -78,9 +187,9 @@ struct SumCount {
 };
 }  // namespace detail
 
-/// The reading of one sensor for the active particles of `p`; `l0` is the particle spacing [m].
+/// The reading of one sensor for the active particles of `p` at time t [s]; `l0` is the particle spacing [m].
 template <int Dim>
-Real measure(const Sensor<Dim>& sensor, const ParticleSet<Dim>& p, Real l0) {
+Real measure(const Sensor<Dim>& sensor, const ParticleSet<Dim>& p, Real l0, Real t = 0) {
   const Index n = p.n_active();
   return std::visit(
       detail::Overloaded{
@@ -124,6 +233,30 @@ Real measure(const Sensor<Dim>& sensor, const ParticleSet<Dim>& p, Real l0) {
                                                       : detail::SumCount{};
             });
             return s.count > 0 ? std::sqrt(s.sum / s.count) : 0;
+          },
+          [&](const WallPressureProbe<Dim>& probe) -> Real {
+            const auto s = ordered_sum<detail::SumCount>(n, [&](Index i) {
+              return probe.is_member[p.id[i]] ? detail::SumCount{p.pressure[i], 1} : detail::SumCount{};
+            });
+            return s.count > 0 ? s.sum / s.count : 0;
+          },
+          [&](const WallForce<Dim>& force) -> Real {
+            const auto turn = [&](const Vec<Dim>& v) { return force.motion ? force.motion->turn(v, t) : v; };
+            const Vec<Dim> about = force.motion ? force.motion->place(force.about, t).first : force.about;
+            return ordered_sum<Real>(n, [&](Index i) -> Real {
+              const Real a = force.area[p.id[i]];
+              if (!(a > 0)) return 0;
+              const Vec<Dim> f = (p.pressure[i] * a) * turn(force.normal[p.id[i]]);
+              switch (force.component) {
+                case WallForce<Dim>::Component::fx:
+                  return f[0];
+                case WallForce<Dim>::Component::fy:
+                  return f[1];
+                case WallForce<Dim>::Component::moment:
+                  return (p.position[i][0] - about[0]) * f[1] - (p.position[i][1] - about[1]) * f[0];
+              }
+              return 0;
+            });
           },
       },
       sensor.kind);

@@ -41,7 +41,7 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   result.particles = particles.size();
   // the loops' shares carry over from run to run; what they came to is reported per run (load_balance.hpp)
   balance_report().reset();
-  SemiImplicitStep<Dim> step(settings.step);
+  SemiImplicitStep<Dim> step(settings.step, settings.walls);
   step.initialize(particles);
   RunMonitor<Dim> monitor(settings, particles);
 
@@ -55,7 +55,8 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   std::vector<Real> values(settings.sensors.size());
   Index samples = 0;
   auto sample = [&](Real t) {
-    for (std::size_t k = 0; k < values.size(); ++k) values[k] = measure(settings.sensors[k], particles, l0);
+    for (std::size_t k = 0; k < values.size(); ++k)
+      values[k] = measure(settings.sensors[k], particles, l0, t);
     observer.on_sample(t, values);
     ++samples;
   };

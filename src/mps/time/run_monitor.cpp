@@ -49,12 +49,13 @@ std::string RunMonitor<Dim>::surroundings(const ParticleSet<Dim>& p, Index i, bo
     return a_step_earlier && p.kind[j] == ParticleKind::fluid ? last_position_[p.id[j]] : p.position[j];
   };
   const Vec<Dim> x = at(i);
+  const Real t = a_step_earlier ? last_time_ : time_;
   std::string text = point_text<Dim>(x);
-  // the nearest wall surface
+  // the nearest wall surface (where a moving wall is at that time)
   Real wall_distance = std::numeric_limits<Real>::infinity();
-  const WallSurface<Dim>* wall = nullptr;
+  const Wall<Dim>* wall = nullptr;
   for (const auto& w : settings_.walls) {
-    const Real d = distance_to(w, x);
+    const Real d = distance_to(w, w.at_rest(x, t));
     if (d < wall_distance) wall_distance = d, wall = &w;
   }
   if (wall != nullptr) text += fmt::format(", {:.2g} l0 from wall {}", wall_distance / l0, wall->label());
@@ -100,6 +101,7 @@ std::string RunMonitor<Dim>::collision_hint() const {
 template <int Dim>
 std::vector<std::string> RunMonitor<Dim>::after_step(Index step, Real t, const ParticleSet<Dim>& p) {
   std::vector<std::string> warnings;
+  time_ = t;
   const Index n = p.n_active();
   const auto* kind = p.kind.data();
   // the fastest fluid particle
@@ -126,7 +128,10 @@ std::vector<std::string> RunMonitor<Dim>::after_step(Index step, Real t, const P
           step, t, p.id[i], speed, settings_.domain.speed_bound, checks_.over_bound.where, collision_hint()));
     }
   }
-  // crossings of the walls' surfaces since the last step, and the positions the next step starts from
+  // crossings of the walls' surfaces since the last step (each path in the wall's rest frame, so that a
+  // moving wall that sweeps over a particle counts too), and the positions the next step starts from
+  const Real before = last_time_;
+  last_time_ = t;
   crossed_.resize(n);
   const auto& walls = settings_.walls;
   const Index events = parallel_sum<Index>(n, [&](Index i) -> Index {
@@ -135,7 +140,7 @@ std::vector<std::string> RunMonitor<Dim>::after_step(Index step, Real t, const P
     Vec<Dim>& from = last_position_[p.id[i]];
     const Vec<Dim> to = p.position[i];
     for (std::size_t w = 0; w < walls.size(); ++w) {
-      const SurfaceCrossing c = crossing(walls[w], from, to);
+      const SurfaceCrossing c = crossing(walls[w], walls[w].at_rest(from, before), walls[w].at_rest(to, t));
       if (c == SurfaceCrossing::none) continue;
       crossed_[i] = c == SurfaceCrossing::into_solid ? static_cast<std::int32_t>(w) : -2;
       break;

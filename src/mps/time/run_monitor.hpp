@@ -73,6 +73,8 @@ class RunMonitor {
   std::vector<Vec<Dim>> last_position_;     ///< by particle id
   std::vector<std::int32_t> entered_wall_;  ///< by particle id: the wall it crossed into, -1 if none
   std::vector<std::int32_t> crossed_;  ///< per active particle of the current step: wall, -1, or -2 (out)
+  Real time_ = 0;                      ///< of the step being checked [s]
+  Real last_time_ = 0;                 ///< of the positions in last_position_ [s]
   RunChecks checks_;
 };
 

@@ -3,7 +3,7 @@
 #include <limits>
 #include <vector>
 
-#include "mps/boundary/wall_surface.hpp"
+#include "mps/boundary/wall.hpp"
 
 #include "mps/sensors/sensors.hpp"
 #include "mps/time/step_settings.hpp"
@@ -48,13 +48,14 @@ struct RunSettings {
   TimeSettings time;
   SettlingSettings settling;
   DomainSettings<Dim> domain;
-  std::vector<WallSurface<Dim>> walls;  ///< the walls' surfaces, for the checks of the run
+  std::vector<Wall<Dim>> walls;  ///< the walls' surfaces, for the checks of the run
   std::vector<Sensor<Dim>> sensors;
 };
 
 /// The forcing of the settling phase at time t.
 inline StepForcing settling_forcing(const SettlingSettings& s, Real t, Real dt) {
   StepForcing f;
+  f.time = t;
   if (t >= s.duration || s.method == SettlingMethod::none) return f;
   constexpr Real pi = 3.14159265358979323846;
   if (s.method == SettlingMethod::gravity_ramp) f.gravity_factor = 0.5 * (1 - std::cos(pi * t / s.duration));

@@ -18,8 +18,9 @@ std::vector<Real> kernel_radii_in_metres(const StepSettings<Dim>& s) {
 }  // namespace
 
 template <int Dim>
-SemiImplicitStep<Dim>::SemiImplicitStep(const StepSettings<Dim>& settings)
+SemiImplicitStep<Dim>::SemiImplicitStep(const StepSettings<Dim>& settings, std::vector<Wall<Dim>> walls)
     : settings_(settings),
+      walls_(std::move(walls)),
       search_(kernel_radii_in_metres(settings), NeighborSettings{settings.neighbor_skin * settings.spacing}),
       solver_(make_linear_solver(settings.solver)) {
   const Real l0 = settings_.spacing;
@@ -41,6 +42,8 @@ Stencil<Dim> SemiImplicitStep<Dim>::stencil(const ParticleSet<Dim>& p, Real radi
 
 template <int Dim>
 void SemiImplicitStep<Dim>::initialize(ParticleSet<Dim>& p) {
+  moving_walls_ = MovingWalls<Dim>(walls_, p);
+  moving_walls_.place(p, 0);
   search_.update(p, true, true);
   evaluate_density_and_surface(p);
 }
@@ -63,10 +66,12 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
     t = timer.add(Stage::number_density, t);
   }
 
-  // 1. Prediction: u* = u + dt (nu <lap u> + g), r* = r + dt u*; then the collisions on (u*, r*), so that
-  // close approaches are resolved before the PPE sees them (docs/validation.md: with collisions only after
-  // the correction, the divergence-free terms stopped colliding pairs by an impulsive pressure that
-  // overshoots, and O-PND-DF and O-PND-DF-HG threw particles out of the dam break)
+  // 1. Prediction: the wave makers at t + dt; u* = u + dt (nu <lap u> + g), r* = r + dt u*; then the
+  // collisions on (u*, r*), so that close approaches are resolved before the PPE sees them
+  // (docs/validation.md: with collisions only after the correction, the divergence-free terms stopped
+  // colliding pairs by an impulsive pressure that overshoots, and O-PND-DF and O-PND-DF-HG threw particles
+  // out of the dam break)
+  moving_walls_.place(p, forcing.time + settings_.dt);
   predict(p, forcing);
   t = timer.add(Stage::prediction, t);
   search_.update(p, false);

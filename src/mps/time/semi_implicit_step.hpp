@@ -3,6 +3,7 @@
 #include <memory>
 #include <vector>
 
+#include "mps/boundary/moving_walls.hpp"
 #include "mps/core/particle_set.hpp"
 #include "mps/core/stage_timer.hpp"
 #include "mps/neighbors/neighbor_search.hpp"
@@ -22,9 +23,12 @@ struct OperatorReferences {
 template <int Dim>
 class SemiImplicitStep {
  public:
-  explicit SemiImplicitStep(const StepSettings<Dim>& settings);
+  /// The step of a case; `walls` are its walls (a wall's index is its particles' group), those with a motion
+  /// move.
+  explicit SemiImplicitStep(const StepSettings<Dim>& settings, std::vector<Wall<Dim>> walls = {});
 
-  /// Neighbour lists, number density and free-surface flags at the initial positions.
+  /// The wave makers at t = 0, neighbour lists, number density and free-surface flags at the initial
+  /// positions.
   void initialize(ParticleSet<Dim>& p);
 
   /// Advances the particles by one time step dt.
@@ -45,6 +49,8 @@ class SemiImplicitStep {
   Index correct(ParticleSet<Dim>& p);
 
   StepSettings<Dim> settings_;
+  std::vector<Wall<Dim>> walls_;
+  MovingWalls<Dim> moving_walls_;
   OperatorReferences references_;
   SourceTerm source_term_;
   PressureEquation equation_;

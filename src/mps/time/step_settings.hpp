@@ -35,6 +35,7 @@ struct StepSettings {
 
 /// What the run loop may change from one step to the next (the settling phase).
 struct StepForcing {
+  Real time = 0;            ///< at the start of the step [s]: the wave makers are placed at time + dt
   Real gravity_factor = 1;  ///< g is multiplied by this (a gravity ramp)
   Real damping = 0;         ///< fluid velocities are multiplied by (1 - damping) at the end of the step
 };

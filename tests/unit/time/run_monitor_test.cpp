@@ -15,7 +15,7 @@ struct Scene {
     settings.step.spacing = 0.01;
     settings.domain.speed_bound = 2.0;
     settings.domain.max_speed = 20.0;
-    WallSurface<2> w;
+    Wall<2> w;
     w.name = "tank";
     w.key = "geometry.wall[0]";
     w.points = {{0.0, 1.0}, {0.0, 0.0}, {2.0, 0.0}, {2.0, 1.0}};

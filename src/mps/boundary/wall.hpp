@@ -1,28 +1,36 @@
 #pragma once
-/// The fluid-side surface of a wall, for the checks of a run: which particles crossed into a wall, and how
-/// far a point is from it. In 2D a wall surface is the polyline the wall's layers were built behind.
+/// A wall as the run sees it: its name, its fluid-side surface at rest (in 2D the polyline its layers were
+/// built behind), the side of the solid and its prescribed motion. The checks of a run ask which particles
+/// crossed into a wall and how far a point is from it; the moving walls and the wall sensors ask where its
+/// particles are.
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "mps/boundary/wall_motion.hpp"
 #include "mps/core/types.hpp"
 
 namespace mps {
 
-/// A wall as the run sees it: its name, its fluid-side surface and the side of the solid.
+/// A wall: its name, its surface at rest, the side of the solid and, for a wave maker, its motion. Its
+/// particles are the wall and dummy particles whose group is its index among the case's walls.
 template <int Dim>
-struct WallSurface {
-  std::string name;              ///< its name in the case ("" when it has none)
-  std::string key;               ///< where the case defines it, e.g. "geometry.wall[0]"
-  std::vector<Vec<Dim>> points;  ///< vertices of the surface [m] (2D: a polyline)
-  bool closed = false;           ///< the last vertex joins the first
-  bool solid_on_right = true;    ///< side of the solid, looking from one vertex to the next
+struct Wall {
+  std::string name;                       ///< its name in the case ("" when it has none)
+  std::string key;                        ///< where the case defines it, e.g. "geometry.wall[0]"
+  std::vector<Vec<Dim>> points;           ///< vertices of the surface at rest [m] (2D: a polyline)
+  bool closed = false;                    ///< the last vertex joins the first
+  bool solid_on_right = true;             ///< side of the solid, looking from one vertex to the next
+  std::optional<WallMotion<Dim>> motion;  ///< none: the wall is fixed
 
   std::size_t n_segments() const { return closed ? points.size() : points.size() - 1; }
   /// How messages name it: "'tank' (geometry.wall[0])", or the key alone.
   std::string label() const { return name.empty() ? key : "'" + name + "' (" + key + ")"; }
+  /// The point of the wall's rest frame that is at x at time t (x itself for a fixed wall).
+  Vec<Dim> at_rest(const Vec<Dim>& x, Real t) const { return motion ? motion->rest_of(x, t) : x; }
 };
 
 /// How the path of a particle during one step met a wall surface.
@@ -40,10 +48,11 @@ Real cross2(const Vec<Dim>& a, const Vec<Dim>& b) {
 }
 }  // namespace detail
 
-/// Whether the straight path from `from` to `to` crosses a segment of the surface, and in which direction
-/// (the first crossing along the path). 2D only: in 3D (no wall surfaces yet) it is always `none`.
+/// Whether the straight path from `from` to `to` crosses a segment of the surface at rest, and in which
+/// direction (the first crossing along the path); for a moving wall, pass the path in the wall's rest frame
+/// (`at_rest`). 2D only: in 3D (no wall surfaces yet) it is always `none`.
 template <int Dim>
-SurfaceCrossing crossing(const WallSurface<Dim>& wall, const Vec<Dim>& from, const Vec<Dim>& to) {
+SurfaceCrossing crossing(const Wall<Dim>& wall, const Vec<Dim>& from, const Vec<Dim>& to) {
   if constexpr (Dim != 2) {
     return SurfaceCrossing::none;
   } else {
@@ -77,9 +86,10 @@ SurfaceCrossing crossing(const WallSurface<Dim>& wall, const Vec<Dim>& from, con
   }
 }
 
-/// Distance from x to the surface [m] (2D; infinity in 3D).
+/// Distance from x to the surface at rest [m] (2D; infinity in 3D); for a moving wall, pass x in its rest
+/// frame.
 template <int Dim>
-Real distance_to(const WallSurface<Dim>& wall, const Vec<Dim>& x) {
+Real distance_to(const Wall<Dim>& wall, const Vec<Dim>& x) {
   Real best = std::numeric_limits<Real>::infinity();
   if constexpr (Dim == 2) {
     const std::size_t n = wall.points.size();
@@ -94,7 +104,7 @@ Real distance_to(const WallSurface<Dim>& wall, const Vec<Dim>& x) {
 
 /// Lower and upper corners of the box around a surface.
 template <int Dim>
-std::pair<Vec<Dim>, Vec<Dim>> bounding_box(const WallSurface<Dim>& wall) {
+std::pair<Vec<Dim>, Vec<Dim>> bounding_box(const Wall<Dim>& wall) {
   Vec<Dim> low = Vec<Dim>::Constant(std::numeric_limits<Real>::infinity()), high = -low;
   for (const auto& p : wall.points) low = low.cwiseMin(p), high = high.cwiseMax(p);
   return {low, high};

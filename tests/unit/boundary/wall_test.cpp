@@ -1,4 +1,4 @@
-#include "mps/boundary/wall_surface.hpp"
+#include "mps/boundary/wall.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,14 +7,14 @@ namespace {
 
 /// The open-top box of the dam break: down the left side, along the floor, up the right side (solid on the
 /// right of that path, i.e. outside the tank).
-WallSurface<2> tank() {
-  WallSurface<2> w;
+Wall<2> tank() {
+  Wall<2> w;
   w.key = "geometry.wall[0]";
   w.points = {{0.0, 1.0}, {0.0, 0.0}, {2.0, 0.0}, {2.0, 1.0}};
   return w;
 }
 
-TEST(WallSurface, PathsIntoTheSolidAndBackAreTold) {
+TEST(Wall, PathsIntoTheSolidAndBackAreTold) {
   const auto w = tank();
   EXPECT_EQ(crossing<2>(w, {1.0, 0.05}, {1.0, -0.05}), SurfaceCrossing::into_solid);    // through the floor
   EXPECT_EQ(crossing<2>(w, {1.0, -0.05}, {1.0, 0.05}), SurfaceCrossing::out_of_solid);  // and back
@@ -24,7 +24,7 @@ TEST(WallSurface, PathsIntoTheSolidAndBackAreTold) {
   EXPECT_EQ(crossing<2>(w, {1.0, 0.5}, {1.0, 0.5}), SurfaceCrossing::none);         // at rest
 }
 
-TEST(WallSurface, GoingOverTheTopIsNotACrossing) {
+TEST(Wall, GoingOverTheTopIsNotACrossing) {
   const auto w = tank();
   EXPECT_EQ(crossing<2>(w, {1.9, 1.05}, {2.1, 1.05}),
             SurfaceCrossing::none);                                           // over the right wall's top end
@@ -34,12 +34,12 @@ TEST(WallSurface, GoingOverTheTopIsNotACrossing) {
   EXPECT_EQ(crossing<2>(w, {1.0, 0.0}, {1.0, -0.1}), SurfaceCrossing::none);
 }
 
-TEST(WallSurface, TheSolidSideFollowsTheCase) {
+TEST(Wall, TheSolidSideFollowsTheCase) {
   auto w = tank();
   w.solid_on_right = false;  // the same polyline seen as a container turned inside out
   EXPECT_EQ(crossing<2>(w, {1.0, 0.05}, {1.0, -0.05}), SurfaceCrossing::out_of_solid);
   // a closed square (a box with a lid), traced as box_wall traces it: the solid outside, on the right
-  WallSurface<2> closed;
+  Wall<2> closed;
   closed.points = {{0, 1}, {0, 0}, {1, 0}, {1, 1}};
   closed.closed = true;
   EXPECT_EQ(crossing<2>(closed, {0.5, 0.95}, {0.5, 1.05}), SurfaceCrossing::into_solid);  // through the lid
@@ -47,7 +47,7 @@ TEST(WallSurface, TheSolidSideFollowsTheCase) {
             SurfaceCrossing::into_solid);  // the closing segment
 }
 
-TEST(WallSurface, DistanceAndLabel) {
+TEST(Wall, DistanceAndLabel) {
   auto w = tank();
   EXPECT_DOUBLE_EQ(distance_to<2>(w, {1.0, 0.25}), 0.25);
   EXPECT_DOUBLE_EQ(distance_to<2>(w, {2.0, 1.5}), 0.5);  // beyond the open end: to the end point
@@ -55,7 +55,7 @@ TEST(WallSurface, DistanceAndLabel) {
   w.name = "tank";
   EXPECT_EQ(w.label(), "'tank' (geometry.wall[0])");
   // 3D has no wall surfaces yet: nothing crosses, nothing is near
-  WallSurface<3> w3;
+  Wall<3> w3;
   w3.points = {Vec<3>::Zero(), Vec<3>::UnitX()};
   EXPECT_EQ(crossing<3>(w3, Vec<3>(0.5, 0.1, 0), Vec<3>(0.5, -0.1, 0)), SurfaceCrossing::none);
 }
