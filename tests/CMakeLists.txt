@@ -22,8 +22,11 @@ add_test(NAME validation.dam_break
          COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validation/in_clean_copy.py dam_break --mps $<TARGET_FILE:mps>
                  --out ${PROJECT_BINARY_DIR}/validation/dam_break)
 set_tests_properties(validation.dam_break PROPERTIES LABELS "validation;ci" TIMEOUT 1200 PROCESSORS 2)
+mps_validation(wall_force wall_force ci 600)
 mps_validation(dam_break_schemes dam_break_schemes long 5400)
-mps_validation(cases cases long 3600)
+mps_validation(wave_flume wave_flume long 3600)
+mps_validation(flap_flume flap_flume long 3600)
+mps_validation(cases cases long 7200)
 
 find_program(CLANG_FORMAT NAMES clang-format clang-format-14)
 if(CLANG_FORMAT)

@@ -2,6 +2,7 @@ add_executable(mps_unit_tests
   core/particle_set_test.cpp
   core/parallel_test.cpp
   core/load_balance_test.cpp
+  boundary/collision_test.cpp
   boundary/wall_test.cpp
   boundary/wave_maker_test.cpp
   time/run_monitor_test.cpp
@@ -10,6 +11,7 @@ add_executable(mps_unit_tests
   pressure/pressure_test.cpp
   pressure/free_surface_test.cpp
   io/case_reader_test.cpp
+  io/series_file_test.cpp
   sensors/time_series_test.cpp)
 target_link_libraries(mps_unit_tests PRIVATE mps_lib GTest::gtest_main)
 gtest_discover_tests(mps_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -84,7 +84,8 @@ void read_pressure(TableReader& r, Case& c) {
   step.source.density_term = parts.density;
   step.source.divergence_free = parts.divergence_free;
   step.gradient.method = parts.gradient;
-  step.gradient.min_eigenvalue = r.number("gradient_min_eigenvalue", 0.85, between(0, 2));
+  step.gradient.min_eigenvalue = r.number("gradient_min_eigenvalue", 0.05, between(0, 2));
+  step.gradient.surface_fallback = r.boolean("gradient_surface_fallback", true);
   step.source.gamma = r.number("gamma", 0.01, positive);
   step.source.c_s = r.number("c_s", 2.0, positive);
   step.alpha = r.number("alpha", 1e-8, non_negative);

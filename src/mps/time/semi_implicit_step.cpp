@@ -202,7 +202,7 @@ Index SemiImplicitStep<Dim>::correct(ParticleSet<Dim>& p) {
   const Index fallbacks = parallel_sum<Index>(p.n_active(), [&](Index i) -> Index {
     if (kind[i] != ParticleKind::fluid) return 0;
     const auto g = pressure_gradient_at(i, grad, std::span<const Real>(p.pressure), n0, settings_.gradient,
-                                        pressure_carrier);
+                                        pressure_carrier, p.free_surface[i] != 0);
     gradient[i] = g.gradient;
     return g.fell_back ? 1 : 0;
   });

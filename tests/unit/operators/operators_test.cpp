@@ -175,12 +175,21 @@ TEST(CorrectedGradient, FallsBackWhereTheNeighbourhoodIsNotFull) {
   g.method = GradientMethod::corrected;
   const Index centre = test::central_particle(p);
   const Index top = (n - 1) * n + n / 2;  // middle of the top row
-  EXPECT_FALSE(
-      pressure_gradient_at(centre, s, std::span<const Real>(pressure), n0, g, AnyNeighbor{}).fell_back);
-  EXPECT_TRUE(pressure_gradient_at(top, s, std::span<const Real>(pressure), n0, g, AnyNeighbor{}).fell_back);
+  const auto at = [&](Index i, bool on_surface) {
+    return pressure_gradient_at(i, s, std::span<const Real>(pressure), n0, g, AnyNeighbor{}, on_surface);
+  };
+  EXPECT_FALSE(at(centre, false).fell_back);
   EXPECT_NEAR(smallest_eigenvalue<2>(moment_matrix_at(top, s)) / (n0 / 2), 0.5, 1e-12);
-  g.min_eigenvalue = 0.4;  // a laxer threshold corrects the flat surface too
-  EXPECT_FALSE(pressure_gradient_at(top, s, std::span<const Real>(pressure), n0, g, AnyNeighbor{}).fell_back);
+  // the default rule: a particle flagged as free surface takes the zeroth-order form, whatever its matrix
+  EXPECT_TRUE(at(top, true).fell_back);
+  EXPECT_FALSE(at(top, false).fell_back);   // unflagged, its matrix passes the default threshold 0.05
+  EXPECT_TRUE(at(centre, true).fell_back);  // the flag decides, not the matrix
+  // without the surface rule, the threshold alone decides: 0.85 sends the flat surface to the zeroth order
+  g.surface_fallback = false;
+  EXPECT_FALSE(at(top, true).fell_back);
+  g.min_eigenvalue = 0.85;
+  EXPECT_TRUE(at(top, false).fell_back);
+  EXPECT_FALSE(at(centre, false).fell_back);
   // a particle with two collinear neighbours: singular moment matrix
   ParticleSet<2> line;
   for (int k = 0; k < 3; ++k) line.add({k * l0, 0}, ParticleKind::fluid);

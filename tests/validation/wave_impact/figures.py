@@ -1,0 +1,194 @@
+#!/usr/bin/python3
+"""The paper's wave-impact figures (Cheng, Bellezi & Amaro Jr., section 3.1, Figs. 2 to 6) and its findings, from two
+studies run with `mps study`: cases/wave_impact_wall.toml with the six schemes at dt = 2e-3 s and 2e-4 s (10 s each),
+and cases/wave_flume.toml with the six schemes at 2e-3 s and O-PND and P-PND-DF-HG at 2e-4 s (the wave height
+along a long flume). Writes into --out:
+  fig2_p1_pnd.png, fig3_p1_pnd_df.png, fig4_p1_pnd_df_hg.png   P1 against time, O- against P-, at both time steps
+  fig5_pressure_field.png                                      the pressure field at t = 6.70 s, O-PND and P-PND-DF-HG
+  fig6_g1.png                                                  G1 for O-PND, P-PND, P-PND-DF, P-PND-DF-HG
+  flume_gauges.png                                             H at the flume's gauges, every scheme
+  figures.csv, and the table printed: per scheme and dt the P1 oscillation index, the mean crest-to-trough height at
+  G1 over the first and over the last waves, the mean peak P1 per wave, the flume's H at each gauge, its period and
+  H(WG6) / H(WG2), and the wall seconds.
+It then checks what the paper says: the O- schemes' P1 oscillation grows when dt is cut, the P- schemes' does not
+(at most x2); P-PND-DF-HG keeps the flume's wave (H(WG6) / H(WG2) at least that of O-PND). Hours on 2 cores; --quick
+runs only dt = 2e-3 s (a smoke test), --reuse analyses existing study folders."""
+import csv
+import os
+import subprocess
+import sys
+import tomllib
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+import validation as v  # noqa: E402
+
+import argparse  # noqa: E402
+
+p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+p.add_argument("--mps", default=os.path.join(v.ROOT, "build", "mps"))
+p.add_argument("--out", required=True)
+p.add_argument("--threads", default="2")
+p.add_argument("--quick", action="store_true", help="dt = 2e-3 s only")
+p.add_argument("--reuse", action="store_true")
+args = p.parse_args()
+
+SCHEMES = ["O-PND", "P-PND", "O-PND-DF", "P-PND-DF", "O-PND-DF-HG", "P-PND-DF-HG"]
+DTS = ["2e-3"] if args.quick else ["2e-3", "2e-4"]
+WALL, FLUME = os.path.join(args.out, "wave_impact_wall"), os.path.join(args.out, "wave_flume")
+
+
+def study(case, folder, schemes, dts, sensor, extra=()):
+    if args.reuse:
+        return
+    cmd = [args.mps, "study", os.path.join(v.ROOT, case), "--schemes", ",".join(schemes), "--dt", ",".join(dts),
+           "--sensor", sensor, "--out", folder, "--threads", args.threads, "--quiet", *extra]
+    print("running:", " ".join(cmd), flush=True)
+    subprocess.run(cmd)
+
+
+study("cases/wave_impact_wall.toml", WALL, SCHEMES, DTS, "P1")
+study("cases/wave_flume.toml", FLUME, SCHEMES, ["2e-3"], "WG2", ["--set", "time.output_interval=1.0"])
+if not args.quick:
+    study("cases/wave_flume.toml", os.path.join(FLUME, "small_dt"), ["O-PND", "P-PND-DF-HG"], ["2e-4"], "WG2",
+          ["--set", "time.output_interval=1.0"])
+
+
+def load(folder):
+    if not os.path.exists(os.path.join(folder, "summary.json")):
+        return None
+    with open(os.path.join(folder, "case.toml"), "rb") as f:
+        case = tomllib.load(f)
+    return case, v.mps_results.read_summary(folder), v.mps_results.read_sensors(folder)
+
+
+wall = {(s, dt): load(os.path.join(WALL, f"{s}_dt{dt}")) for s in SCHEMES for dt in DTS}
+flume = {(s, "2e-3"): load(os.path.join(FLUME, f"{s}_dt2e-3")) for s in SCHEMES}
+for s in ("O-PND", "P-PND-DF-HG"):
+    flume[(s, "2e-4")] = load(os.path.join(FLUME, "small_dt", f"{s}_dt2e-4"))
+theory = next(r[1]["wave_makers"][0] for r in wall.values() if r is not None)
+period, height = theory["period"], theory["height"]
+
+
+def oscillation_index(t, x, start=1.0, window=0.2):
+    """RMS of the signal minus its centred moving average over `window` [s], over t >= start (as mps study)."""
+    sel = t >= start
+    t, x = t[sel], x[sel]
+    width = max(1, int(round(window / np.median(np.diff(t)))))
+    smooth = np.convolve(x, np.ones(width) / width, mode="same")
+    core = slice(width, len(x) - width)
+    return float(np.sqrt(np.mean((x - smooth)[core] ** 2)))
+
+
+rows = []
+for (s, dt), r in wall.items():
+    if r is None:
+        rows.append(dict(scheme=s, dt=dt, status="missing"))
+        continue
+    case, summary, d = r
+    t = d["t"]
+    w = v.waves(t, d["G1"], period, 0.05 * height)
+    first = [h for a, b, h in w if a >= 2.643 / theory["group_velocity"] + period][:3]
+    last = [h for _, _, h in w][-3:]
+    peaks = [float(d["P1"][(t >= a) & (t < b)].max()) for a, b, _ in w]
+    row = dict(scheme=s, dt=dt, status=summary["status"], p1_index=oscillation_index(t, d["P1"]),
+               g1_first=float(np.mean(first)) if first else float("nan"),
+               g1_last=float(np.mean(last)) if last else float("nan"),
+               p1_peak=float(np.mean(peaks)) if peaks else float("nan"), wall_seconds=summary["wall_seconds"])
+    f = flume.get((s, dt))
+    if f is not None:
+        _, fr = v.flume_gauges(*f)
+        g = {x["name"]: x for x in fr}
+        row.update({f"H_{k}": g[k]["height"] for k in g}, flume_period=g["WG2"]["period"],
+                   flume_ratio=g["WG6"]["height"] / g["WG2"]["height"], flume_seconds=f[1]["wall_seconds"])
+    rows.append(row)
+keys = ["scheme", "dt", "status", "p1_index", "g1_first", "g1_last", "p1_peak", "H_WG2", "H_WG4", "H_WG6",
+        "flume_period", "flume_ratio", "wall_seconds", "flume_seconds"]
+with open(os.path.join(args.out, "figures.csv"), "w", newline="") as f:
+    writer = csv.DictWriter(f, fieldnames=keys)
+    writer.writeheader()
+    for r in rows:
+        writer.writerow({k: r.get(k, "") for k in keys})
+
+
+def fmt(x, spec):
+    return format(x, spec) if isinstance(x, float) and np.isfinite(x) else "-"
+
+
+print(f"\nwave impact on a wall and the flume, linear theory H = {height:.4f} m, T = {period} s")
+print("| scheme | dt [s] | P1 index [Pa] | G1 H, first waves [m] | G1 H, last waves [m] | P1 peak per wave [Pa] | "
+      "flume H WG2 / WG4 / WG6 [m] | flume T [s] | WG6/WG2 | wall s (wall, flume) |")
+print("|---|---|---|---|---|---|---|---|---|---|")
+for r in rows:
+    print(f"| {r['scheme']} | {r['dt']} | {fmt(r.get('p1_index'), '.1f')} | {fmt(r.get('g1_first'), '.4f')} | "
+          f"{fmt(r.get('g1_last'), '.4f')} | {fmt(r.get('p1_peak'), '.0f')} | {fmt(r.get('H_WG2'), '.4f')} / "
+          f"{fmt(r.get('H_WG4'), '.4f')} / {fmt(r.get('H_WG6'), '.4f')} | {fmt(r.get('flume_period'), '.3f')} | "
+          f"{fmt(r.get('flume_ratio'), '.3f')} | {fmt(r.get('wall_seconds'), '.0f')}, {fmt(r.get('flume_seconds'), '.0f')} |")
+
+plt = v.pyplot()
+for number, (o, pp) in zip((2, 3, 4), (("O-PND", "P-PND"), ("O-PND-DF", "P-PND-DF"), ("O-PND-DF-HG", "P-PND-DF-HG"))):
+    fig, axes = plt.subplots(len(DTS), 1, figsize=(11, 3.2 * len(DTS)), squeeze=False, sharex=True)
+    for ax, dt in zip(axes[:, 0], DTS):
+        for s, style in ((o, "-"), (pp, "-")):
+            if wall.get((s, dt)):
+                d = wall[(s, dt)][2]
+                ax.plot(d["t"], d["P1"], style, lw=0.6, label=s)
+        ax.set_ylabel("P1 [Pa]"), ax.legend(fontsize=8), ax.set_title(f"dt = {dt} s", fontsize=9)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(f"wave impact on the wall (reconstructed tank), P1 0.10 m above the floor: {o} and {pp}, l0 = 0.01 m")
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.out, f"fig{number}_p1_{pp[2:].lower().replace('-', '_')}.png"), dpi=110)
+    plt.close(fig)
+# Fig. 5: the pressure field at t = 6.70 s
+for dt in DTS:
+    for s in ("O-PND", "P-PND-DF-HG"):
+        folder = os.path.join(WALL, f"{s}_dt{dt}")
+        if os.path.exists(os.path.join(folder, "particles.pvd")):
+            v.snapshot_panels(folder, [6.7], f"wave impact on the wall, {s}, dt = {dt} s: pressure field at t = 6.70 s",
+                              os.path.join(args.out, f"fig5_pressure_field_{s}_dt{dt}.png"), xlim=(-0.1, 4.6),
+                              ylim=(-0.03, 0.55), columns=1)
+# Fig. 6: G1
+fig, ax = plt.subplots(1, 1, figsize=(11, 3.6))
+for s in ("O-PND", "P-PND", "P-PND-DF", "P-PND-DF-HG"):
+    if wall.get((s, "2e-3")):
+        d = wall[(s, "2e-3")][2]
+        ax.plot(d["t"], d["G1"], lw=0.8, label=s)
+for sign in (1, -1):
+    ax.axhline(sign * height / 2, color="k", ls="--", lw=0.7, label=f"linear theory H = {height:.4f} m" if sign > 0 else None)
+ax.set_xlabel("t [s]"), ax.set_ylabel("elevation at G1 [m]"), ax.legend(fontsize=8, ncol=5)
+ax.set_title("wave impact on the wall: elevation at G1, 2.643 m from the piston, dt = 2e-3 s, l0 = 0.01 m")
+fig.tight_layout()
+fig.savefig(os.path.join(args.out, "fig6_g1.png"), dpi=110)
+plt.close(fig)
+# the flume's gauges
+fig, ax = plt.subplots(1, 1, figsize=(7, 4))
+for (s, dt), f in flume.items():
+    if f is None:
+        continue
+    _, fr = v.flume_gauges(*f)
+    ax.plot([x["x"] for x in fr], [x["height"] for x in fr], "o-" if dt == "2e-3" else "s--", label=f"{s}, dt = {dt} s")
+ax.axhline(height, color="k", ls="--", lw=0.8, label="linear piston theory")
+ax.set_xlabel("x [m] (from the piston)"), ax.set_ylabel("mean wave height H [m]"), ax.legend(fontsize=7)
+ax.set_title("wave flume: the wave height along the flume, l0 = 0.01 m")
+fig.tight_layout()
+fig.savefig(os.path.join(args.out, "flume_gauges.png"), dpi=110)
+plt.close(fig)
+
+c = v.Checks("the paper's findings on the wave-impact case")
+by = {(r["scheme"], r["dt"]): r for r in rows}
+if not args.quick:
+    for s in ("O-PND", "O-PND-DF", "O-PND-DF-HG"):
+        growth = by[(s, "2e-4")].get("p1_index", float("nan")) / by[(s, "2e-3")].get("p1_index", float("nan"))
+        c.check(f"{s}: P1 index at 2e-4 / at 2e-3 (the paper: it grows)", fmt(growth, ".2f"), growth > 1, "> 1")
+    for s in ("P-PND", "P-PND-DF", "P-PND-DF-HG"):
+        growth = by[(s, "2e-4")].get("p1_index", float("nan")) / by[(s, "2e-3")].get("p1_index", float("nan"))
+        c.check(f"{s}: P1 index at 2e-4 / at 2e-3 (the paper: about the same)", fmt(growth, ".2f"), growth <= 2, "<= 2")
+for r in rows:
+    c.check(f"{r['scheme']} dt = {r['dt']} runs the wave-impact case to its end", r["status"],
+            r["status"] == "completed", "completed")
+ratio_hg, ratio_o = by[("P-PND-DF-HG", "2e-3")].get("flume_ratio"), by[("O-PND", "2e-3")].get("flume_ratio")
+c.check("flume: H(WG6) / H(WG2), P-PND-DF-HG against O-PND (the paper: HG keeps the wave)",
+        f"{fmt(ratio_hg, '.3f')} / {fmt(ratio_o, '.3f')}", ratio_hg is not None and ratio_o is not None and
+        ratio_hg >= ratio_o, "P-PND-DF-HG >= O-PND")
+c.finish()
