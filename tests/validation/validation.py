@@ -236,3 +236,41 @@ def plot_flume(path, title, sensors, theory, rows):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def check_flume(args, case_file, name, maker, theory_facts, height_tolerance, min_ratio=None):
+    """The flume checks of wave_flume and flap_flume: runs `case_file` (at l0 = 0.02 m with --quick), checks that
+    the run holds and loses nothing, reports every gauge's waves, checks the mean height at WG2 against the wave
+    maker's linear theory within `height_tolerance` and its period within 2%, and H(WG6) / H(WG2) against
+    `min_ratio` (reported only when None); plots the gauges into the run folder as <name>.png. `maker` names the
+    theory in the messages ("piston", "flap"); `theory_facts(theory)` returns the header's words on it."""
+    sets = ["particles.spacing=0.02", "time.output_interval=1.0"] if args.quick else []
+    case, folder = run_case(args, case_file, sets)
+    summary = mps_results.read_summary(folder)
+    d = mps_results.read_sensors(folder)
+    theory, rows = flume_gauges(case, summary, d)
+    g = {r["name"]: r for r in rows}
+    title = name.replace("_", " ")
+    c = Checks(f"{title}: {summary['particles']['fluid']} fluid particles, l0 = {case['particles']['spacing']} m, "
+               f"dt = {case['time']['dt']} s, scheme {summary['scheme']}; {theory_facts(theory)}")
+    check_run_holds(c, summary, d)
+    c.check("particles lost", summary["particles_lost"], summary["particles_lost"] == 0, "0")
+    for r in rows:
+        c.report(f"{r['name']} (x = {r['x']:g} m): waves in [{r['start']:.2f}, {r['end']:.2f}] s, mean H, mean T",
+                 f"{len(r['waves'])}, {r['height']:.4f} m, {r['period']:.3f} s")
+    wg2 = g["WG2"]
+    err = (wg2["height"] - theory["height"]) / theory["height"]
+    c.check(f"WG2: mean H against linear {maker} theory", f"{wg2['height']:.4f} m ({100 * err:+.1f}%)",
+            abs(err) <= height_tolerance, f"within {100 * height_tolerance:g}%")
+    perr = (wg2["period"] - theory["period"]) / theory["period"]
+    c.check(f"WG2: mean period against the {maker}'s", f"{wg2['period']:.4f} s ({100 * perr:+.2f}%)",
+            abs(perr) <= 0.02, "within 2%")
+    ratio = g["WG6"]["height"] / wg2["height"]
+    if min_ratio is None:
+        c.report("H(WG6) / H(WG2)", f"{ratio:.3f}")
+    else:
+        c.check("H(WG6) / H(WG2)", f"{ratio:.3f}", ratio >= min_ratio, f">= {min_ratio:g} (aim 0.95)")
+    plot_flume(os.path.join(folder, f"{name}.png"),
+               f"{title}, {summary['scheme']}, l0 = {case['particles']['spacing']} m, dt = {case['time']['dt']} s",
+               d, theory, rows)
+    c.finish()

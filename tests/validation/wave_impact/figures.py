@@ -8,10 +8,12 @@ along a long flume). Writes into --out:
   fig6_g1.png                                                  G1 for O-PND, P-PND, P-PND-DF, P-PND-DF-HG
   flume_gauges.png                                             H at the flume's gauges, every scheme
   figures.csv, and the table printed: per scheme and dt the P1 oscillation index, the mean crest-to-trough height at
-  G1 over the first and over the last waves, the mean peak P1 per wave, the flume's H at each gauge, its period and
+  G1 over the incident waves (between the train's arrival and the return of the wall's reflection) and over the
+  last three (the standing wave), the mean peak P1 per wave, the flume's H at each gauge, its period and
   H(WG6) / H(WG2), and the wall seconds.
 It then checks what the paper says: the O- schemes' P1 oscillation grows when dt is cut, the P- schemes' does not
-(at most x2); P-PND-DF-HG keeps the flume's wave (H(WG6) / H(WG2) at least that of O-PND). Hours on 2 cores; --quick
+(at most x2); P-PND-DF-HG keeps the flume's wave (H(WG6) / H(WG2) at least that of every scheme without the
+corrected gradient). Hours on 2 cores; --quick
 runs only dt = 2e-3 s (a smoke test), --reuse analyses existing study folders."""
 import csv
 import os
@@ -89,7 +91,12 @@ for (s, dt), r in wall.items():
     case, summary, d = r
     t = d["t"]
     w = v.waves(t, d["G1"], period, 0.05 * height)
-    first = [h for a, b, h in w if a >= 2.643 / theory["group_velocity"] + period][:3]
+    # the incident waves: those that lie between the wave train's arrival at G1 and the return of the wall's
+    # reflection (group fronts at c_g); the last three: the standing wave in front of the wall
+    x_g1 = next(x["x"] for x in case["sensor"] if x["name"] == "G1")
+    x_wall = max(block["max"][0] for block in case["geometry"]["fluid"])
+    cg = theory["group_velocity"]
+    first = [h for a, b, h in w if a >= x_g1 / cg and b <= (2 * x_wall - x_g1) / cg]
     last = [h for _, _, h in w][-3:]
     peaks = [float(d["P1"][(t >= a) & (t < b)].max()) for a, b, _ in w]
     row = dict(scheme=s, dt=dt, status=summary["status"], p1_index=oscillation_index(t, d["P1"]),
@@ -101,10 +108,12 @@ for (s, dt), r in wall.items():
         _, fr = v.flume_gauges(*f)
         g = {x["name"]: x for x in fr}
         row.update({f"H_{k}": g[k]["height"] for k in g}, flume_period=g["WG2"]["period"],
-                   flume_ratio=g["WG6"]["height"] / g["WG2"]["height"], flume_seconds=f[1]["wall_seconds"])
+                   flume_ratio=g["WG6"]["height"] / g["WG2"]["height"], flume_seconds=f[1]["wall_seconds"],
+                   flume_status=f[1]["status"] + (f" at t = {f[1]['simulated_time']:.3g} s"
+                                                  if f[1]["status"] != "completed" else ""))
     rows.append(row)
-keys = ["scheme", "dt", "status", "p1_index", "g1_first", "g1_last", "p1_peak", "H_WG2", "H_WG4", "H_WG6",
-        "flume_period", "flume_ratio", "wall_seconds", "flume_seconds"]
+keys = ["scheme", "dt", "status", "p1_index", "g1_first", "g1_last", "p1_peak", "flume_status", "H_WG2", "H_WG4",
+        "H_WG6", "flume_period", "flume_ratio", "wall_seconds", "flume_seconds"]
 with open(os.path.join(args.out, "figures.csv"), "w", newline="") as f:
     writer = csv.DictWriter(f, fieldnames=keys)
     writer.writeheader()
@@ -117,12 +126,13 @@ def fmt(x, spec):
 
 
 print(f"\nwave impact on a wall and the flume, linear theory H = {height:.4f} m, T = {period} s")
-print("| scheme | dt [s] | P1 index [Pa] | G1 H, first waves [m] | G1 H, last waves [m] | P1 peak per wave [Pa] | "
-      "flume H WG2 / WG4 / WG6 [m] | flume T [s] | WG6/WG2 | wall s (wall, flume) |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+print("| scheme | dt [s] | P1 index [Pa] | G1 H, incident [m] | G1 H, last 3 waves [m] | P1 peak per wave [Pa] | "
+      "flume run | flume H WG2 / WG4 / WG6 [m] | flume T [s] | WG6/WG2 | wall s (wall, flume) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 for r in rows:
     print(f"| {r['scheme']} | {r['dt']} | {fmt(r.get('p1_index'), '.1f')} | {fmt(r.get('g1_first'), '.4f')} | "
-          f"{fmt(r.get('g1_last'), '.4f')} | {fmt(r.get('p1_peak'), '.0f')} | {fmt(r.get('H_WG2'), '.4f')} / "
+          f"{fmt(r.get('g1_last'), '.4f')} | {fmt(r.get('p1_peak'), '.0f')} | {r.get('flume_status', '-')} | "
+          f"{fmt(r.get('H_WG2'), '.4f')} / "
           f"{fmt(r.get('H_WG4'), '.4f')} / {fmt(r.get('H_WG6'), '.4f')} | {fmt(r.get('flume_period'), '.3f')} | "
           f"{fmt(r.get('flume_ratio'), '.3f')} | {fmt(r.get('wall_seconds'), '.0f')}, {fmt(r.get('flume_seconds'), '.0f')} |")
 
@@ -187,8 +197,12 @@ if not args.quick:
 for r in rows:
     c.check(f"{r['scheme']} dt = {r['dt']} runs the wave-impact case to its end", r["status"],
             r["status"] == "completed", "completed")
-ratio_hg, ratio_o = by[("P-PND-DF-HG", "2e-3")].get("flume_ratio"), by[("O-PND", "2e-3")].get("flume_ratio")
-c.check("flume: H(WG6) / H(WG2), P-PND-DF-HG against O-PND (the paper: HG keeps the wave)",
-        f"{fmt(ratio_hg, '.3f')} / {fmt(ratio_o, '.3f')}", ratio_hg is not None and ratio_o is not None and
-        ratio_hg >= ratio_o, "P-PND-DF-HG >= O-PND")
+ratio_hg = by[("P-PND-DF-HG", "2e-3")].get("flume_ratio", float("nan"))
+others = {s: by[(s, "2e-3")].get("flume_ratio", float("nan")) for s in ("O-PND", "P-PND", "O-PND-DF", "P-PND-DF")}
+finite = {s: x for s, x in others.items() if np.isfinite(x)}
+best = max(finite.values()) if finite else float("nan")
+c.check("flume: H(WG6) / H(WG2), P-PND-DF-HG against the best scheme without the corrected gradient (the paper: HG "
+        "keeps the wave)", f"{fmt(ratio_hg, '.3f')} / {fmt(best, '.3f')} (" +
+        ", ".join(f"{s} {fmt(x, '.3f')}" for s, x in others.items()) + ")",
+        bool(np.isfinite(ratio_hg) and np.isfinite(best) and ratio_hg >= best), "P-PND-DF-HG >= the others")
 c.finish()
