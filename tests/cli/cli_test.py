@@ -44,6 +44,14 @@ class CommandLine(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("flow Courant number is above 1", r.stdout)
 
+    def test_every_shipped_and_benchmark_case_passes_check(self):
+        # a case file that no longer reads (a key moved into the wrong table) must not wait for a long run to show
+        for folder in ("cases", os.path.join("benchmarks", "cases")):
+            for name in sorted(os.listdir(os.path.join(ROOT, folder))):
+                if name.endswith(".toml"):
+                    r = mps("check", os.path.join(ROOT, folder, name))
+                    self.assertEqual(r.returncode, 0, f"{folder}/{name}: {r.stderr}")
+
     def test_bad_input_names_the_key_and_creates_nothing(self):
         out = os.path.join(self.tmp, "never")
         r = mps("run", DAM, "--out", out, "--set", "particles.spacing=-0.01", "--set", "time.dtt=1")

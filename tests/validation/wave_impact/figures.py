@@ -144,7 +144,11 @@ for number, (o, pp) in zip((2, 3, 4), (("O-PND", "P-PND"), ("O-PND-DF", "P-PND-D
             if wall.get((s, dt)):
                 d = wall[(s, dt)][2]
                 ax.plot(d["t"], d["P1"], style, lw=0.6, label=s)
-        ax.set_ylabel("P1 [Pa]"), ax.legend(fontsize=8), ax.set_title(f"dt = {dt} s", fontsize=9)
+        if ax.lines:
+            ax.legend(fontsize=8)
+        else:
+            ax.text(0.5, 0.5, "not run", transform=ax.transAxes, ha="center", va="center")
+        ax.set_ylabel("P1 [Pa]"), ax.set_title(f"dt = {dt} s", fontsize=9)
     axes[-1, 0].set_xlabel("t [s]")
     fig.suptitle(f"wave impact on the wall (reconstructed tank), P1 0.10 m above the floor: {o} and {pp}, l0 = 0.01 m")
     fig.tight_layout()
