@@ -17,7 +17,7 @@ function(mps_validation name script labels timeout)
 endfunction()
 mps_validation(still_water still_water ci 900)
 # the README's default case, to its end, from a copy of the repository with nothing beside it (what a user's clone
-# has: no ../shared)
+# has)
 add_test(NAME validation.dam_break
          COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validation/in_clean_copy.py dam_break --mps $<TARGET_FILE:mps>
                  --out ${PROJECT_BINARY_DIR}/validation/dam_break)

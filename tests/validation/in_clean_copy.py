@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Runs one validation script from a copy of the repository in a fresh temporary folder, with nothing beside it:
-what a user's clone has, and no `../shared`. The copy holds the files git tracks (and the new ones it does not
+what a user's clone has. The copy holds the files git tracks (and the new ones it does not
 ignore); the solver is the one given with --mps. Usage:
     in_clean_copy.py NAME [arguments of tests/validation/NAME/check.py]
 """
