@@ -230,6 +230,23 @@ void print_case_facts(const Case& c) {
             : fmt::format(" (amplitude {:.4g} m)", w.stroke / 2),
         w.kh, w.wavelength, w.group_velocity, w.height, w.height / w.wavelength, w.height / w.depth);
   }
+  for (const auto& b : c.bodies) {
+    fmt::print(
+        "body        {}: {} particles, area {:.4g} m^2, mass {:.4g} kg/m (density {:.4g} kg/m^3), centre of "
+        "mass "
+        "({:.4g}, {:.4g}) m, inertia {:.4g} kg m^2/m\n",
+        b.body, b.particles, b.area, b.mass, b.density, b.centre[0], b.centre[1], b.inertia);
+    if (b.sinks)
+      fmt::print("            denser than the fluid ({:g} kg/m^3): it sinks\n", c.run.step.density);
+    else if (std::isfinite(b.water_level))
+      fmt::print(
+          "            floats at an Archimedes draft of {:.4g} m in still water (level {:g} m); it starts "
+          "{}\n",
+          b.draft, b.water_level,
+          std::abs(b.start_offset) < 1e-9 ? std::string("there")
+                                          : fmt::format("{:.3g} m {} that", std::abs(b.start_offset),
+                                                        b.start_offset > 0 ? "above" : "below"));
+  }
   fmt::print("sensors     {}\n", c.run.sensors.size());
 }
 

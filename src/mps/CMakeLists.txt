@@ -1,5 +1,5 @@
 # The solver library: every module of src/mps, one target. Dependencies point one way:
-# core -> neighbors -> operators -> {pressure, boundary, sensors} -> time -> cases -> io.
+# core -> neighbors -> operators -> {pressure, boundary, bodies, sensors} -> time -> cases -> io.
 set(build_info_cpp "${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp")
 add_custom_target(mps_build_info
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${build_info_cpp} -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
@@ -17,6 +17,7 @@ add_library(mps_lib STATIC
   cases/wall_motion_check.cpp
   io/atomic_file.cpp
   io/case_reader.cpp
+  io/read_bodies.cpp
   io/read_geometry.cpp
   io/read_sensors.cpp
   io/series_file.cpp

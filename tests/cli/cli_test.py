@@ -240,6 +240,60 @@ class CommandLine(unittest.TestCase):
         self.assertIn("wave maker  'piston' (geometry.wall[1]) (piston, sine): T = 1 s", r.stdout)
         self.assertIn("stroke S = 0.04 m", r.stdout)
 
+    def body_case(self, body, extra=""):
+        """A 1 m tank 0.3 m deep with the given [[body]] text (and more), at l0 = 0.01 m."""
+        path = os.path.join(self.tmp, f"body{len(os.listdir(self.tmp))}.toml")
+        with open(path, "w") as f:
+            f.write('[particles]\nspacing = 0.01\n[time]\ndt = 1e-3\nend = 0.01\n'
+                    '[[geometry.wall]]\ntype = "box"\nmin = [0.0, 0.0]\nmax = [1.0, 0.5]\n'
+                    '[[geometry.fluid]]\nmin = [0.0, 0.0]\nmax = [1.0, 0.3]\n'
+                    f'[[body]]\n{body}\n{extra}')
+        return path
+
+    def test_bodies_are_checked_before_anything_runs(self):
+        box = 'name = "box"\ntype = "rectangle"\nmin = [0.4, 0.27]\nmax = [0.5, 0.32]\nmass = 3.4'
+        second = '[[body]]\nname = "b2"\ntype = "rectangle"\nmin = [0.45, 0.27]\nmax = [0.55, 0.32]\nmass = 3.4'
+        cases = [
+            (box.replace("[0.4, 0.27]", "[1.2, 0.27]").replace("[0.5, 0.32]", "[1.3, 0.32]"), "", "body[0]",
+             "lies outside the walls"),
+            (box.replace("[0.4, 0.27]", "[-0.01, 0.27]").replace("[0.5, 0.32]", "[0.09, 0.32]"), "", "body[0]",
+             "closer than 0.75 l0 to wall"),
+            (box, second, "body[1]", "overlaps or touches another body"),
+            (box.replace("mass = 3.4", "mass = 0.0"), "", "body[0].mass", "must be greater than 0"),
+            (box.replace("mass = 3.4", "mass = -1.0"), "", "body[0].mass", "must be greater than 0"),
+            (box + "\ninertia = 0.0", "", "body[0].inertia", "must be greater than 0"),
+            (box + "\ndensity = 500.0", "", "body[0].mass", "give either density"),
+            ('name = "p"\ntype = "polygon"\npoints = [[0.4, 0.27], [0.5, 0.32], [0.5, 0.27], [0.4, 0.32]]\nmass = 1.0',
+             "", "body[0].points", "the polygon crosses itself"),
+            (box + '\nfixed = ["yaw"]', "", "body[0].fixed", '"yaw" is not one of'),
+            (box, '[[sensor]]\nname = "h"\ntype = "body"\nbody = "bx"\nquantity = "heave"\n', "sensor[0].body",
+             'no body is named "bx"'),
+        ]
+        for body, extra, key, words in cases:
+            case = self.body_case(body, extra)
+            for command in ("check", "run"):
+                out = os.path.join(self.tmp, "never")
+                r = mps(command, case, *(["--out", out] if command == "run" else []))
+                self.assertEqual(r.returncode, 2, (key, r.stdout, r.stderr))
+                self.assertIn(f"{key}: ", r.stderr, key)
+                self.assertIn(words, r.stderr, key)
+                self.assertFalse(os.path.exists(out))
+        # a good one: its mass, inertia and draft; a dense one is accepted and said to sink
+        r = mps("check", self.body_case(box))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("body        'box' (body[0]): 50 particles, area 0.005 m^2, mass 3.4 kg/m (density 680 kg/m^3)",
+                      r.stdout)
+        self.assertIn("floats at an Archimedes draft of 0.034 m in still water (level 0.3 m)", r.stdout)
+        r = mps("check", self.body_case(box.replace("mass = 3.4", "density = 2500.0")))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("denser than the fluid (1000 kg/m^3): it sinks", r.stdout)
+        # and it runs, with its sensors in sensors.csv
+        out = os.path.join(self.tmp, "run")
+        r = mps("run", self.body_case(box, '[[sensor]]\nname = "h"\ntype = "body"\nbody = "box"\nquantity = "heave"\n'),
+                "--out", out, "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("h", mps_results.read_sensors(out))
+
     def test_a_series_motion_is_kept_in_the_run_folder_and_repeats(self):
         with open(os.path.join(self.tmp, "stroke.csv"), "w") as f:
             f.write("# piston displacement\nt,x_m\n")

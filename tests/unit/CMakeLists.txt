@@ -2,6 +2,7 @@ add_executable(mps_unit_tests
   core/particle_set_test.cpp
   core/parallel_test.cpp
   core/load_balance_test.cpp
+  bodies/rigid_bodies_test.cpp
   boundary/collision_test.cpp
   boundary/wall_test.cpp
   boundary/wave_maker_test.cpp

@@ -4,6 +4,7 @@
 /// velocity, with a restitution coefficient. It is applied to the predicted state, before the pressure
 /// solve, as in Lee et al. and PolyMPS.
 #include <cmath>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -19,6 +20,10 @@ struct CollisionSettings {
   bool enabled = true;
   Real distance = 0.8;     ///< collision distance in units of l0 [-]
   Real restitution = 0.2;  ///< restitution coefficient e [-]
+  /// Jacobi passes at most, each on the velocities the last one left, until no pair approaches: one pass
+  /// resolves each pair as if alone, so a particle pushed off one neighbour can be pushed into another (at a
+  /// moving piston's foot, into the floor: docs/validation.md)
+  int passes = 4;
 };
 
 /// Velocity change of fluid particle i from its collisions: for every neighbour j closer than `distance` [m]
@@ -44,27 +49,75 @@ Vec<Dim> collision_velocity_change_at(Index i, std::span<const Vec<Dim>> x, std:
   return du;
 }
 
+/// Work space of `apply_collisions`, reused from call to call.
+template <int Dim>
+struct CollisionScratch {
+  std::vector<Vec<Dim>> du;
+  std::vector<Index> changed, candidates;
+  std::vector<std::uint8_t> marked;
+};
+
 /// Applies the collision model to the fluid particles among the first `n`: velocities change by du and
-/// positions by dt du. Returns the number of colliding pairs seen from the fluid side.
+/// positions by dt du, in up to `passes` Jacobi passes. The first pass looks at every fluid particle; each
+/// later one only at the particles whose velocity the last pass changed and their fluid neighbours (nothing
+/// else can have an approaching pair left), and the passes stop when none collides. Returns the number of
+/// colliding pairs seen from the fluid side, over all passes.
 template <int Dim>
 Index apply_collisions(Index n, std::span<Vec<Dim>> x, std::span<Vec<Dim>> u,
                        std::span<const ParticleKind> kind, NeighborView neighbors, Real distance,
-                       Real restitution, Real dt, std::vector<Vec<Dim>>& scratch) {
-  scratch.resize(n);
+                       Real restitution, Real dt, int passes, CollisionScratch<Dim>& s) {
+  s.du.resize(n);
   std::span<const Vec<Dim>> xc(x.data(), x.size()), uc(u.data(), u.size());
-  const Index collisions = parallel_sum<Index>(n, [&](Index i) -> Index {
+  const auto change_at = [&](Index i, Index& c) {
+    s.du[i] = kind[i] == ParticleKind::fluid
+                  ? collision_velocity_change_at<Dim>(i, xc, uc, kind, neighbors, distance, restitution, c)
+                  : Vec<Dim>::Zero();
+  };
+  Index total = parallel_sum<Index>(n, [&](Index i) -> Index {
     Index c = 0;
-    scratch[i] = kind[i] == ParticleKind::fluid
-                     ? collision_velocity_change_at<Dim>(i, xc, uc, kind, neighbors, distance, restitution, c)
-                     : Vec<Dim>::Zero();
+    change_at(i, c);
     return c;
   });
-  if (collisions == 0) return 0;
+  if (total == 0) return 0;
   parallel_for(n, [&](Index i) {
-    u[i] += scratch[i];
-    x[i] += dt * scratch[i];
+    u[i] += s.du[i];
+    x[i] += dt * s.du[i];
   });
-  return collisions;
+  s.changed.clear();
+  for (Index i = 0; i < n; ++i)
+    if (!s.du[i].isZero()) s.changed.push_back(i);
+  s.marked.assign(n, 0);
+  for (int pass = 1; pass < passes && !s.changed.empty(); ++pass) {
+    s.candidates.clear();
+    const auto mark = [&](Index i) {
+      if (kind[i] == ParticleKind::fluid && !s.marked[i]) {
+        s.marked[i] = 1;
+        s.candidates.push_back(i);
+      }
+    };
+    for (Index i : s.changed) {
+      mark(i);
+      for (Index j : neighbors.of(i)) mark(j);
+    }
+    const Index m = static_cast<Index>(s.candidates.size());
+    const Index found = parallel_sum<Index>(m, [&](Index k) -> Index {
+      Index c = 0;
+      change_at(s.candidates[k], c);
+      return c;
+    });
+    for (Index i : s.candidates) s.marked[i] = 0;
+    if (found == 0) break;
+    total += found;
+    parallel_for(m, [&](Index k) {
+      const Index i = s.candidates[k];
+      u[i] += s.du[i];
+      x[i] += dt * s.du[i];
+    });
+    s.changed.clear();
+    for (Index i : s.candidates)
+      if (!s.du[i].isZero()) s.changed.push_back(i);
+  }
+  return total;
 }
 
 }  // namespace mps

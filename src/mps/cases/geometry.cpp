@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "mps/bodies/rigid_body.hpp"
 #include "mps/core/error.hpp"
 
 namespace mps {
@@ -141,7 +142,44 @@ bool on_solid_side(const WallPolyline& w, const Vec<2>& x) {
   return solid;
 }
 
+/// True when x lies inside the closed polygon (even-odd rule).
+bool inside_polygon(const std::vector<Vec<2>>& poly, const Vec<2>& x) {
+  bool inside = false;
+  for (std::size_t k = 0, j = poly.size() - 1; k < poly.size(); j = k++) {
+    const Vec<2>& a = poly[k];
+    const Vec<2>& b = poly[j];
+    if ((a[1] > x[1]) != (b[1] > x[1]) && x[0] < (b[0] - a[0]) * (x[1] - a[1]) / (b[1] - a[1]) + a[0])
+      inside = !inside;
+  }
+  return inside;
+}
+
+/// The particles of a body: the lattice of its unturned outline's bounding box, the centres inside, turned.
+std::vector<Vec<2>> body_points(const BodyShape& body, Real l0) {
+  Vec<2> low = Vec<2>::Constant(std::numeric_limits<Real>::max()), high = -low;
+  for (const auto& x : body.outline) low = low.cwiseMin(x), high = high.cwiseMax(x);
+  const int nx = static_cast<int>(std::floor((high[0] - low[0]) / l0 + 1e-6));
+  const int ny = static_cast<int>(std::floor((high[1] - low[1]) / l0 + 1e-6));
+  // the lattice centred in the box, so that a rectangle whose sides are not multiples of l0 stays centred
+  const Vec<2> start = 0.5 * (low + high) - 0.5 * l0 * Vec<2>(nx - 1, ny - 1);
+  std::vector<Vec<2>> out;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const Vec<2> x = start + l0 * Vec<2>(i, j);
+      if (inside_polygon(body.outline, x))
+        out.push_back(body.centre + turn<2>(Vec<2>(x - body.centre), body.angle));
+    }
+  return out;
+}
+
 }  // namespace
+
+std::vector<Vec<2>> placed_outline(const BodyShape& body) {
+  std::vector<Vec<2>> out;
+  for (const auto& x : body.outline)
+    out.push_back(body.centre + turn<2>(Vec<2>(x - body.centre), body.angle));
+  return out;
+}
 
 WallPolyline box_wall(const Vec<2>& lower, const Vec<2>& upper, bool open_top, int wall_layers,
                       int dummy_layers) {
@@ -192,6 +230,38 @@ ParticleSet<2> build_particles(const Geometry& geometry, Real l0) {
     }
   }
   const Index n_wall = p.size();
+  // the bodies: kept clear of the walls and of each other by 0.75 l0, like fluid clipped to walls
+  PointSet body_neighbourhood(0.75 * l0);
+  std::vector<std::vector<Vec<2>>> outlines;
+  for (std::size_t k = 0; k < geometry.bodies.size(); ++k) {
+    const std::string key = fmt::format("body[{}]", k);
+    const std::vector<Vec<2>> points = body_points(geometry.bodies[k], l0);
+    outlines.push_back(placed_outline(geometry.bodies[k]));
+    if (points.empty()) {
+      problems.push_back({key, fmt::format("holds no particle at spacing {} m", l0)});
+      continue;
+    }
+    std::string why;
+    for (const auto& x : points) {
+      if (n_wall > 0 && ((x.array() < wall_lower.array()).any() || (x.array() > wall_upper.array()).any()))
+        why = fmt::format("lies outside the walls (particle at ({:.6g}, {:.6g}) m)", x[0], x[1]);
+      else if (const Index hit = wall_neighbourhood.find(x); hit >= 0)
+        why = fmt::format("is closer than 0.75 l0 to wall {} (particle at ({:.6g}, {:.6g}) m)", p.group[hit],
+                          x[0], x[1]);
+      else if (body_neighbourhood.find(x) >= 0)
+        why = fmt::format("overlaps or touches another body (particle at ({:.6g}, {:.6g}) m)", x[0], x[1]);
+      if (!why.empty()) break;
+    }
+    if (!why.empty()) {
+      problems.push_back({key, why});
+      continue;
+    }
+    for (const auto& x : points) {
+      p.add(x, ParticleKind::rigid, static_cast<std::int32_t>(k));
+      taken.add(x);
+    }
+    for (const auto& x : points) body_neighbourhood.add(x);
+  }
   for (std::size_t k = 0; k < geometry.fluid.size(); ++k) {
     const auto& block = geometry.fluid[k];
     const std::string key = fmt::format("geometry.fluid[{}]", k);
@@ -214,6 +284,10 @@ ParticleSet<2> build_particles(const Geometry& geometry, Real l0) {
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const Vec<2> x = block.lower + Vec<2>((i + 0.5) * l0, (j + 0.5) * l0);
+        if (!outlines.empty() && (body_neighbourhood.find(x) >= 0 ||
+                                  std::any_of(outlines.begin(), outlines.end(),
+                                              [&](const auto& o) { return inside_polygon(o, x); })))
+          continue;
         if (block.clip_to_walls && (wall_neighbourhood.find(x) >= 0 ||
                                     std::any_of(geometry.walls.begin(), geometry.walls.end(),
                                                 [&](const WallPolyline& w) { return on_solid_side(w, x); })))

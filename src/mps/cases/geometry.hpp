@@ -27,20 +27,35 @@ struct WallPolyline {
   bool moving = false;  ///< a wave maker: its ends are not joined to the walls they touch
 };
 
+/// A rigid body: a closed polygon filled with rigid particles on the lattice of its unturned outline (at
+/// lower + (i + 1/2) l0 of its bounding box, every centre inside), then turned by `angle` about `centre`.
+struct BodyShape {
+  std::vector<Vec<2>> outline;     ///< vertices before the turn, counter-clockwise [m]
+  Vec<2> centre = Vec<2>::Zero();  ///< the point it turns about (its centre of mass) [m]
+  Real angle = 0;                  ///< counter-clockwise [rad]
+};
+
 struct Geometry {
   std::vector<FluidRectangle> fluid;
   std::vector<WallPolyline> walls;
+  std::vector<BodyShape> bodies;
 };
+
+/// The outline of a body where its particles are: turned by its angle about its centre.
+std::vector<Vec<2>> placed_outline(const BodyShape& body);
 
 /// The polyline of a box whose inner faces are at lower and upper (open at the top when `open_top`).
 WallPolyline box_wall(const Vec<2>& lower, const Vec<2>& upper, bool open_top, int wall_layers,
                       int dummy_layers);
 
-/// The particles of the geometry at spacing l0 [m]: walls first (group = wall index), then fluid (group =
-/// block index). Coincident wall particles of different walls or corners are merged (into the earlier wall);
-/// where an open wall ends where a later one starts (or the reverse), their corner is filled as a polyline's;
-/// overlapping fluid blocks are merged. Throws InputError (keys "geometry.fluid[k]" / "geometry.wall[k]") for
-/// fluid that overlaps a wall, lies outside the walls, or blocks that hold no particle.
+/// The particles of the geometry at spacing l0 [m]: walls first (group = wall index), then bodies (kind
+/// rigid, group = body index), then fluid (group = block index); fluid is left out inside a body and closer
+/// than 0.75 l0 to one of its particles. Coincident wall particles of different walls or corners are merged
+/// (into the earlier wall); where an open wall ends where a later one starts (or the reverse), their corner
+/// is filled as a polyline's; overlapping fluid blocks are merged. Throws InputError (keys
+/// "geometry.fluid[k]" / "geometry.wall[k]") for fluid that overlaps a wall, lies outside the walls, or
+/// blocks that hold no particle, and ("body[k]") for a body that holds no particle, lies outside the walls or
+/// comes closer than 0.75 l0 to a wall or another body.
 ParticleSet<2> build_particles(const Geometry& geometry, Real l0);
 
 }  // namespace mps

@@ -15,15 +15,15 @@ enum class Stage : int {
   ppe_assembly,     ///< source term and matrix
   ppe_solve,        ///< linear solver
   correction,       ///< pressure gradient, velocity and position update
+  bodies,           ///< floating bodies: force, motion, contacts, placement
   sensors_output,   ///< run checks (speed, walls, losses), sensors, snapshots, progress
   count
 };
 
 constexpr std::string_view to_string(Stage s) {
   constexpr std::array<std::string_view, static_cast<int>(Stage::count)> names{
-      "neighbor_search",   "prediction", "number_density_and_surface",
-      "ppe_assembly",      "ppe_solve",  "gradient_and_correction",
-      "sensors_and_output"};
+      "neighbor_search",         "prediction", "number_density_and_surface", "ppe_assembly", "ppe_solve",
+      "gradient_and_correction", "bodies",     "sensors_and_output"};
   return names[static_cast<int>(s)];
 }
 

@@ -34,6 +34,21 @@ struct WaveMakerFacts {
   Real height = 0;  ///< the wave height linear theory expects [m]
 };
 
+/// What `mps check` says of a floating body.
+struct BodyFacts {
+  std::string body;  ///< its label
+  Real area = 0;     ///< of its outline [m^2]
+  Real mass = 0;     ///< [kg/m]
+  Real density = 0;  ///< mass / area [kg/m^3]
+  Real inertia = 0;  ///< about the centre of mass [kg m^2/m]
+  Vec<2> centre = Vec<2>::Zero();
+  Index particles = 0;
+  bool sinks = false;     ///< denser than the fluid
+  Real draft = 0;         ///< Archimedes: depth of its lowest point below the water line in still water [m]
+  Real water_level = 0;   ///< the still-water level the draft is measured from (the highest fluid block) [m]
+  Real start_offset = 0;  ///< how far above its floating position it starts [m] (negative: below)
+};
+
 /// A file the case reads (a motion's series), copied into the run folder so that its case.toml repeats the
 /// run.
 struct InputFile {
@@ -52,6 +67,7 @@ struct Case {
   OutputSettings output;
   ParticleSet<2> particles;  ///< built from the geometry
   std::vector<WaveMakerFacts> wave_makers;
+  std::vector<BodyFacts> bodies;
   std::vector<InputFile> inputs;
   std::string resolved_toml;  ///< the case with every default filled in and every override applied
   std::string resolved_json;  ///< the same, as JSON

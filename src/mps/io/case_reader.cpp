@@ -86,6 +86,9 @@ void read_pressure(TableReader& r, Case& c) {
   step.gradient.method = parts.gradient;
   step.gradient.min_eigenvalue = r.number("gradient_min_eigenvalue", 0.05, between(0, 2));
   step.gradient.surface_fallback = r.boolean("gradient_surface_fallback", true);
+  step.gradient.reference =
+      r.choice<GradientReference>("gradient_reference", "minimum",
+                                  {{"minimum", GradientReference::minimum}, {"own", GradientReference::own}});
   step.source.gamma = r.number("gamma", 0.01, positive);
   step.source.c_s = r.number("c_s", 2.0, positive);
   step.alpha = r.number("alpha", 1e-8, non_negative);
@@ -188,6 +191,7 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
     col.enabled = r.boolean("enabled", true);
     col.distance = r.number("distance", 0.8, Range{0, 1, true, false});
     col.restitution = r.number("restitution", 0.2, between(0, 1));
+    col.passes = static_cast<int>(r.integer("passes", 4, between(1, 100)));
     if (col.distance > step.radii.number_density)
       r.problem("distance", "must not exceed mps.number_density_radius");
     r.finish();
@@ -228,6 +232,10 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
   read_geometry(top.table("geometry"), c);
   {
     std::set<std::string> names;
+    for (auto& b : top.tables("body")) read_body(b, c, names);
+  }
+  {
+    std::set<std::string> names;
     auto sensors = top.tables("sensor");
     for (auto& s : sensors) read_sensor(s, c, names);
   }
@@ -236,6 +244,9 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
 
   // geometry -> particles, then what depends on them
   c.particles = build_particles(c.geometry, l0);
+  for (std::size_t b = 0; b < c.bodies.size(); ++b)
+    for (Index i = 0; i < c.particles.size(); ++i)
+      c.bodies[b].particles += c.particles.kind[i] == ParticleKind::rigid && c.particles.group[i] == Index(b);
   Vec<2> lower = Vec<2>::Constant(INFINITY), upper = Vec<2>::Constant(-INFINITY);
   for (const auto& x : c.particles.position) lower = lower.cwiseMin(x), upper = upper.cwiseMax(x);
   const Vec<2> extent = (upper - lower).cwiseMax(Vec<2>::Constant(l0));

@@ -14,5 +14,7 @@ void read_pressure(TableReader& r, Case& c);
 void read_sensor(TableReader r, Case& c, std::set<std::string>& names);
 /// [geometry]: the fluid blocks and the walls.
 void read_geometry(TableReader g, Case& c);
+/// One [[body]] table (after [geometry] and [fluid]); `names` collects the body names so far.
+void read_body(TableReader r, Case& c, std::set<std::string>& names);
 
 }  // namespace mps::io

@@ -25,14 +25,15 @@ void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
     else if (!names.insert(s.name).second)
       r.problem("name", fmt::format("\"{}\" is used by another sensor", s.name));
   }
-  enum class Type { pressure, water_level, front, fluid_speed, wall_pressure, wall_force };
+  enum class Type { pressure, water_level, front, fluid_speed, wall_pressure, wall_force, body };
   const Type type = r.choice<Type>("type", std::nullopt,
                                    {{"pressure", Type::pressure},
                                     {"water_level", Type::water_level},
                                     {"front", Type::front},
                                     {"fluid_speed", Type::fluid_speed},
                                     {"wall_pressure", Type::wall_pressure},
-                                    {"wall_force", Type::wall_force}});
+                                    {"wall_force", Type::wall_force},
+                                    {"body", Type::body}});
   // a wall sensor names its wall
   const auto wall_index = [&]() -> std::int32_t {
     const std::string name = r.text("wall", std::nullopt);
@@ -121,6 +122,35 @@ void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
       }
       force.about = r.point("about", foot);
       s.kind = force;
+      break;
+    }
+    case Type::body: {
+      BodySensor b;
+      const std::string name = r.text("body", std::nullopt);
+      for (std::size_t k = 0; k < c.run.bodies.size(); ++k)
+        if (c.run.bodies[k].name == name) b.body = static_cast<std::int32_t>(k);
+      if (r.has("body") && b.body < 0) {
+        std::string known;
+        for (const auto& body : c.run.bodies) known += (known.empty() ? "\"" : ", \"") + body.name + "\"";
+        r.problem("body", fmt::format("no body is named \"{}\" ({})", name,
+                                      known.empty() ? "the case has no [[body]]" : "the bodies: " + known));
+      }
+      b.quantity = r.choice<BodySensor::Quantity>("quantity", std::nullopt,
+                                                  {{"sway", BodySensor::Quantity::sway},
+                                                   {"heave", BodySensor::Quantity::heave},
+                                                   {"roll", BodySensor::Quantity::roll},
+                                                   {"vx", BodySensor::Quantity::vx},
+                                                   {"vy", BodySensor::Quantity::vy},
+                                                   {"roll_rate", BodySensor::Quantity::roll_rate},
+                                                   {"fx", BodySensor::Quantity::fx},
+                                                   {"fy", BodySensor::Quantity::fy},
+                                                   {"moment", BodySensor::Quantity::moment}});
+      if (b.body >= 0) {
+        b.start_x = c.run.bodies[b.body].centre[0];
+        b.start_y = c.run.bodies[b.body].centre[1];
+        b.start_angle = c.run.bodies[b.body].angle;
+      }
+      s.kind = b;
       break;
     }
   }

@@ -202,6 +202,21 @@ class TableReader {
     return out;
   }
 
+  /// An array of strings; empty when missing.
+  std::vector<std::string> texts(std::string_view key) {
+    const toml::node* node = find(key);
+    if (node == nullptr) return {};
+    const auto* array = node->as_array();
+    std::vector<std::string> out;
+    if (array == nullptr ||
+        !std::all_of(array->begin(), array->end(), [](const toml::node& e) { return e.is_string(); })) {
+      problem(key, "expected an array of strings");
+      return out;
+    }
+    for (const auto& e : *array) out.push_back(*e.value<std::string>());
+    return out;
+  }
+
   /// A sub-table (created when missing, so that its defaults appear in the resolved case).
   TableReader table(std::string_view key) {
     used_.insert(std::string(key));

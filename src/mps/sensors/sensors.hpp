@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "mps/bodies/rigid_body.hpp"
 #include "mps/boundary/wall.hpp"
 #include "mps/core/parallel.hpp"
 #include "mps/core/particle_set.hpp"
@@ -88,11 +89,24 @@ struct WallForce {
   std::vector<Vec<Dim>> normal;           ///< n_i at rest by particle id
 };
 
+/// A floating body's motion or load: sway and heave, the displacement of its centre of mass from the start
+/// [m]; roll, its angle (the initial roll included), clockwise positive (the Hadzic data's sense) [deg]; the
+/// velocity of
+/// the centre [m/s] and the angular velocity, clockwise positive [deg/s]; the fluid's pressure force per unit
+/// span [N/m] and its moment about the centre of mass, counter-clockwise positive [N m/m].
+struct BodySensor {
+  enum class Quantity { sway, heave, roll, vx, vy, roll_rate, fx, fy, moment };
+  std::int32_t body = -1;
+  Quantity quantity = Quantity::heave;
+  Real start_x = 0, start_y = 0;  ///< the centre of mass at the start [m]
+  Real start_angle = 0;           ///< the angle at the start, counter-clockwise [rad]
+};
+
 template <int Dim>
 struct Sensor {
   std::string name;
   std::variant<PressureProbe<Dim>, WaterLevelGauge<Dim>, FrontSensor<Dim>, FluidSpeedSensor,
-               WallPressureProbe<Dim>, WallForce<Dim>>
+               WallPressureProbe<Dim>, WallForce<Dim>, BodySensor>
       kind;
 };
 
@@ -187,12 +201,39 @@ struct SumCount {
 };
 }  // namespace detail
 
-/// The reading of one sensor for the active particles of `p` at time t [s]; `l0` is the particle spacing [m].
+/// The reading of one sensor for the active particles of `p` at time t [s]; `l0` is the particle spacing [m];
+/// `bodies` the floating bodies' states.
 template <int Dim>
-Real measure(const Sensor<Dim>& sensor, const ParticleSet<Dim>& p, Real l0, Real t = 0) {
+Real measure(const Sensor<Dim>& sensor, const ParticleSet<Dim>& p, Real l0, Real t = 0,
+             std::span<const BodyState<Dim>> bodies = {}) {
   const Index n = p.n_active();
   return std::visit(
       detail::Overloaded{
+          [&](const BodySensor& b) -> Real {
+            constexpr Real degrees = 180 / 3.14159265358979323846;
+            const BodyState<Dim>& s = bodies[b.body];
+            switch (b.quantity) {
+              case BodySensor::Quantity::sway:
+                return s.centre[0] - b.start_x;
+              case BodySensor::Quantity::heave:
+                return s.centre[1] - b.start_y;
+              case BodySensor::Quantity::roll:
+                return -(b.start_angle + s.angle) * degrees;
+              case BodySensor::Quantity::vx:
+                return s.velocity[0];
+              case BodySensor::Quantity::vy:
+                return s.velocity[1];
+              case BodySensor::Quantity::roll_rate:
+                return -s.omega * degrees;
+              case BodySensor::Quantity::fx:
+                return s.force[0];
+              case BodySensor::Quantity::fy:
+                return s.force[1];
+              case BodySensor::Quantity::moment:
+                return s.moment;
+            }
+            return 0;
+          },
           [&](const PressureProbe<Dim>& probe) -> Real {
             const auto s = ordered_sum<detail::SumCount>(n, [&](Index i) {
               return carries_pressure(p.kind[i]) && probe.contains(p.position[i])

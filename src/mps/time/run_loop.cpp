@@ -41,7 +41,7 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   result.particles = particles.size();
   // the loops' shares carry over from run to run; what they came to is reported per run (load_balance.hpp)
   balance_report().reset();
-  SemiImplicitStep<Dim> step(settings.step, settings.walls);
+  SemiImplicitStep<Dim> step(settings.step, settings.walls, settings.bodies);
   step.initialize(particles);
   RunMonitor<Dim> monitor(settings, particles);
 
@@ -56,7 +56,7 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   Index samples = 0;
   auto sample = [&](Real t) {
     for (std::size_t k = 0; k < values.size(); ++k)
-      values[k] = measure(settings.sensors[k], particles, l0, t);
+      values[k] = measure(settings.sensors[k], particles, l0, t, step.body_states());
     observer.on_sample(t, values);
     ++samples;
   };

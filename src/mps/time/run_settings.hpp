@@ -3,6 +3,7 @@
 #include <limits>
 #include <vector>
 
+#include "mps/bodies/rigid_body.hpp"
 #include "mps/boundary/wall.hpp"
 
 #include "mps/sensors/sensors.hpp"
@@ -48,7 +49,8 @@ struct RunSettings {
   TimeSettings time;
   SettlingSettings settling;
   DomainSettings<Dim> domain;
-  std::vector<Wall<Dim>> walls;  ///< the walls' surfaces, for the checks of the run
+  std::vector<Wall<Dim>> walls;        ///< the walls' surfaces, for the checks of the run
+  std::vector<RigidBody<Dim>> bodies;  ///< the floating bodies
   std::vector<Sensor<Dim>> sensors;
 };
 

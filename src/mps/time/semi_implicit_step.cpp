@@ -18,9 +18,11 @@ std::vector<Real> kernel_radii_in_metres(const StepSettings<Dim>& s) {
 }  // namespace
 
 template <int Dim>
-SemiImplicitStep<Dim>::SemiImplicitStep(const StepSettings<Dim>& settings, std::vector<Wall<Dim>> walls)
+SemiImplicitStep<Dim>::SemiImplicitStep(const StepSettings<Dim>& settings, std::vector<Wall<Dim>> walls,
+                                        std::vector<RigidBody<Dim>> bodies)
     : settings_(settings),
       walls_(std::move(walls)),
+      body_specs_(std::move(bodies)),
       search_(kernel_radii_in_metres(settings), NeighborSettings{settings.neighbor_skin * settings.spacing}),
       solver_(make_linear_solver(settings.solver)) {
   const Real l0 = settings_.spacing;
@@ -44,6 +46,8 @@ template <int Dim>
 void SemiImplicitStep<Dim>::initialize(ParticleSet<Dim>& p) {
   moving_walls_ = MovingWalls<Dim>(walls_, p);
   moving_walls_.place(p, 0);
+  bodies_ = RigidBodies<Dim>(body_specs_, p, settings_.spacing);
+  bodies_.place(p);
   search_.update(p, true, true);
   evaluate_density_and_surface(p);
 }
@@ -66,12 +70,14 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
     t = timer.add(Stage::number_density, t);
   }
 
-  // 1. Prediction: the wave makers at t + dt; u* = u + dt (nu <lap u> + g), r* = r + dt u*; then the
-  // collisions on (u*, r*), so that close approaches are resolved before the PPE sees them
+  // 1. Prediction: the wave makers at t + dt, the bodies where their velocities take them; u* = u + dt (nu
+  // <lap u> + g), r* = r + dt u*; then the collisions on (u*, r*), so that close approaches are resolved
+  // before the PPE sees them
   // (docs/validation.md: with collisions only after the correction, the divergence-free terms stopped
   // colliding pairs by an impulsive pressure that overshoots, and O-PND-DF and O-PND-DF-HG threw particles
   // out of the dam break)
   moving_walls_.place(p, forcing.time + settings_.dt);
+  bodies_.predict(p, settings_.dt);
   predict(p, forcing);
   t = timer.add(Stage::prediction, t);
   search_.update(p, false);
@@ -115,7 +121,29 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
       if (kind[i] == ParticleKind::fluid) p.velocity[i] *= keep;
     });
   }
-  timer.add(Stage::correction, t);
+  t = timer.add(Stage::correction, t);
+
+  // 5. Bodies: the fluid's pressure force and moment, their new velocities (contacts resolved), their
+  // particles moved rigidly
+  if (!bodies_.empty()) {
+    const ContactSettings contact{settings_.collision.distance * settings_.spacing,
+                                  settings_.collision.restitution, settings_.collision.passes};
+    // grad P at a body particle: the consistent corrected form, exact for the linear field of still water
+    const auto grad = stencil(p, settings_.radii.gradient);
+    GradientSettings consistent = settings_.gradient;
+    consistent.method = GradientMethod::corrected;
+    consistent.reference = GradientReference::own;
+    const Real n0 = references_.gradient.n0;
+    const auto gradient = [&](Index i) {
+      return pressure_gradient_at(i, grad, std::span<const Real>(p.pressure), n0, consistent,
+                                  [kind](Index j) { return carries_pressure(kind[j]); })
+          .gradient;
+    };
+    report.body_contacts =
+        bodies_.advance(p, settings_.dt, forcing.gravity_factor * settings_.gravity, forcing.damping,
+                        search_.list(settings_.radii.number_density * settings_.spacing), contact, gradient);
+    timer.add(Stage::bodies, t);
+  }
   report.list_builds = search_.n_builds() - builds_before;
   return report;
 }
@@ -143,11 +171,12 @@ void SemiImplicitStep<Dim>::predict(ParticleSet<Dim>& p, const StepForcing& forc
 
 template <int Dim>
 Index SemiImplicitStep<Dim>::collide(ParticleSet<Dim>& p) {
+  const auto& c = settings_.collision;
   return apply_collisions<Dim>(p.n_active(), std::span<Vec<Dim>>(p.position.data(), p.n_active()),
                                std::span<Vec<Dim>>(p.velocity.data(), p.n_active()), p.kind,
                                search_.list(settings_.radii.number_density * settings_.spacing),
-                               settings_.collision.distance * settings_.spacing,
-                               settings_.collision.restitution, settings_.dt, scratch_vectors_);
+                               c.distance * settings_.spacing, c.restitution, settings_.dt, c.passes,
+                               collision_scratch_);
 }
 
 template <int Dim>

@@ -3,6 +3,7 @@
 #include <memory>
 #include <vector>
 
+#include "mps/bodies/rigid_bodies.hpp"
 #include "mps/boundary/moving_walls.hpp"
 #include "mps/core/particle_set.hpp"
 #include "mps/core/stage_timer.hpp"
@@ -24,8 +25,9 @@ template <int Dim>
 class SemiImplicitStep {
  public:
   /// The step of a case; `walls` are its walls (a wall's index is its particles' group), those with a motion
-  /// move.
-  explicit SemiImplicitStep(const StepSettings<Dim>& settings, std::vector<Wall<Dim>> walls = {});
+  /// move; `bodies` its floating bodies (a body's index is its particles' group).
+  explicit SemiImplicitStep(const StepSettings<Dim>& settings, std::vector<Wall<Dim>> walls = {},
+                            std::vector<RigidBody<Dim>> bodies = {});
 
   /// The wave makers at t = 0, neighbour lists, number density and free-surface flags at the initial
   /// positions.
@@ -38,6 +40,8 @@ class SemiImplicitStep {
   const OperatorReferences& references() const { return references_; }
   const NeighborSearch<Dim>& neighbors() const { return search_; }
   std::string_view solver_name() const { return solver_->name(); }
+  /// The floating bodies' states at the end of the last step.
+  std::span<const BodyState<Dim>> body_states() const { return bodies_.states(); }
 
  private:
   Stencil<Dim> stencil(const ParticleSet<Dim>& p, Real radius_in_l0) const;
@@ -51,6 +55,8 @@ class SemiImplicitStep {
   StepSettings<Dim> settings_;
   std::vector<Wall<Dim>> walls_;
   MovingWalls<Dim> moving_walls_;
+  std::vector<RigidBody<Dim>> body_specs_;
+  RigidBodies<Dim> bodies_;
   OperatorReferences references_;
   SourceTerm source_term_;
   PressureEquation equation_;
@@ -60,6 +66,7 @@ class SemiImplicitStep {
   std::vector<Real> start_density_;  // n^t of the divergence-free terms
   std::vector<Real> source_;
   std::vector<Vec<Dim>> scratch_vectors_;
+  CollisionScratch<Dim> collision_scratch_;
 };
 
 extern template class SemiImplicitStep<2>;

@@ -48,6 +48,7 @@ struct StepReport {
   Index collisions = 0;
   Index gradient_fallbacks = 0;  ///< fluid particles where the corrected gradient fell back to zeroth order
   Index list_builds = 0;         ///< neighbour-list rebuilds during the step
+  Index body_contacts = 0;       ///< contact impulses on floating bodies
 };
 
 }  // namespace mps

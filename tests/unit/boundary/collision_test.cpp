@@ -14,12 +14,12 @@ constexpr Real l0 = 0.01;
 struct Pair {
   ParticleSet<2> p;
   NeighborSearch<2> search{{2.1 * l0}, {}};
-  std::vector<Vec<2>> scratch;
-  Index collide(Real distance = 0.8, Real restitution = 0.2) {
+  CollisionScratch<2> scratch;
+  Index collide(Real distance = 0.8, Real restitution = 0.2, int passes = 1) {
     search.update(p, false, true);
     return apply_collisions<2>(p.n_active(), std::span<Vec<2>>(p.position.data(), p.n_active()),
                                std::span<Vec<2>>(p.velocity.data(), p.n_active()), p.kind,
-                               search.list(2.1 * l0), distance * l0, restitution, 1e-3, scratch);
+                               search.list(2.1 * l0), distance * l0, restitution, 1e-3, passes, scratch);
   }
 };
 
@@ -63,6 +63,24 @@ TEST(Collision, AWallParticleIsHeldAndAMovingOneCarriesItsVelocity) {
   s.p.position[1] = {0.7 * l0, 0};
   EXPECT_EQ(s.collide(), 1);
   EXPECT_NEAR(s.p.velocity[0][0], -0.6, 1e-12);
+}
+
+TEST(Collision, LaterPassesStopAParticlePushedIntoAWallByItsNeighbour) {
+  // wall | A at rest | B coming at 1 m/s: one Jacobi pass resolves A-B alone and sends A into the wall (at a
+  // moving piston's foot this pushed fluid into the floor); later passes resolve what the first one left
+  const auto run = [](int passes) {
+    Pair s;
+    s.p.add({0, 0}, ParticleKind::wall);
+    s.p.add({0.7 * l0, 0}, ParticleKind::fluid);
+    s.p.add({1.4 * l0, 0}, ParticleKind::fluid);
+    s.p.velocity[2] = {-1.0, 0};
+    s.collide(0.8, 0.2, passes);
+    return std::pair{s.p.velocity[1][0], s.p.velocity[2][0] - s.p.velocity[1][0]};
+  };
+  EXPECT_NEAR(run(1).first, -0.6, 1e-12);  // into the wall
+  const auto [a, b_minus_a] = run(20);
+  EXPECT_GE(a, -1e-12);          // not into the wall any more
+  EXPECT_GE(b_minus_a, -1e-12);  // and B does not approach A
 }
 
 }  // namespace

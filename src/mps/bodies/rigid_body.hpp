@@ -1,0 +1,118 @@
+#pragma once
+/// A rigid body that moves in the x-y plane (2D: sway, heave and roll): what the case gives (mass, moment of
+/// inertia, centre of mass, degrees of freedom) and its state (centre, angle, their rates, the fluid's force
+/// and moment on it). Angles are counter-clockwise positive inside the solver; the roll sensor reports the
+/// angle clockwise positive, as the Hadzic data do (docs/case-format.md).
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mps/core/types.hpp"
+
+namespace mps {
+
+/// Which of the three planar motions a body is free to make.
+struct BodyFreedom {
+  bool sway = true;   ///< x translation
+  bool heave = true;  ///< y translation
+  bool roll = true;   ///< rotation about z
+};
+
+/// What the case says of a body, per unit span in 2D.
+template <int Dim>
+struct RigidBody {
+  std::string name;                    ///< its name in the case
+  std::string key;                     ///< where the case defines it, e.g. "body[0]"
+  Real mass = 0;                       ///< [kg/m]
+  Real inertia = 0;                    ///< about the centre of mass [kg m^2/m]
+  Vec<Dim> centre = Vec<Dim>::Zero();  ///< centre of mass at the start [m]
+  Real angle = 0;  ///< at the start (its particles are built turned), counter-clockwise [rad]
+  BodyFreedom free;
+  std::vector<Vec<Dim>> outline;  ///< its surface at the start, a closed polygon, counter-clockwise [m]
+
+  std::string label() const { return name.empty() ? key : "'" + name + "' (" + key + ")"; }
+};
+
+/// A body's motion at one time: its centre of mass, its angle from the start and their rates.
+template <int Dim>
+struct BodyState {
+  Vec<Dim> centre = Vec<Dim>::Zero();    ///< [m]
+  Real angle = 0;                        ///< from the start, counter-clockwise [rad]
+  Vec<Dim> velocity = Vec<Dim>::Zero();  ///< of the centre [m/s]
+  Real omega = 0;                        ///< counter-clockwise [rad/s]
+  Vec<Dim> force = Vec<Dim>::Zero();     ///< the fluid's pressure force at the last step [N/m]
+  Real moment = 0;                       ///< its moment about the centre, counter-clockwise [N m/m]
+};
+
+/// `r` turned counter-clockwise by `angle` in the x-y plane.
+template <int Dim>
+Vec<Dim> turn(const Vec<Dim>& r, Real angle) {
+  const Real c = std::cos(angle), s = std::sin(angle);
+  Vec<Dim> out = r;
+  out[0] = c * r[0] - s * r[1];
+  out[1] = s * r[0] + c * r[1];
+  return out;
+}
+
+/// The z component of a x b in the x-y plane.
+template <int Dim>
+Real cross_z(const Vec<Dim>& a, const Vec<Dim>& b) {
+  return a[0] * b[1] - a[1] * b[0];
+}
+
+/// omega e_z x r.
+template <int Dim>
+Vec<Dim> spin(Real omega, const Vec<Dim>& r) {
+  Vec<Dim> out = Vec<Dim>::Zero();
+  out[0] = -omega * r[1];
+  out[1] = omega * r[0];
+  return out;
+}
+
+/// Signed area [m^2] and centroid of a closed polygon in the x-y plane (counter-clockwise: positive area).
+template <int Dim>
+std::pair<Real, Vec<Dim>> polygon_area_centroid(const std::vector<Vec<Dim>>& points) {
+  Real area = 0;
+  Vec<Dim> c = Vec<Dim>::Zero();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Vec<Dim>& a = points[k];
+    const Vec<Dim>& b = points[(k + 1) % points.size()];
+    const Real w = cross_z<Dim>(a, b);
+    area += w / 2;
+    c[0] += (a[0] + b[0]) * w / 6;
+    c[1] += (a[1] + b[1]) * w / 6;
+  }
+  if (area != 0) c /= area;
+  return {area, c};
+}
+
+/// Second moment of area of a closed counter-clockwise polygon about the z axis through `about` [m^4]:
+/// times a density, the moment of inertia per unit span.
+template <int Dim>
+Real polygon_polar_moment(const std::vector<Vec<Dim>>& points, const Vec<Dim>& about) {
+  Real ixx = 0, iyy = 0;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Vec<Dim> a = points[k] - about, b = points[(k + 1) % points.size()] - about;
+    const Real w = cross_z<Dim>(a, b);
+    iyy += w * (a[0] * a[0] + a[0] * b[0] + b[0] * b[0]) / 12;
+    ixx += w * (a[1] * a[1] + a[1] * b[1] + b[1] * b[1]) / 12;
+  }
+  return ixx + iyy;
+}
+
+/// The area of a closed counter-clockwise polygon below the level y [m^2] (its part with y' < y).
+template <int Dim>
+Real polygon_area_below(const std::vector<Vec<Dim>>& points, Real level) {
+  std::vector<Vec<Dim>> clipped;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Vec<Dim>& a = points[k];
+    const Vec<Dim>& b = points[(k + 1) % points.size()];
+    const bool a_in = a[1] <= level, b_in = b[1] <= level;
+    if (a_in) clipped.push_back(a);
+    if (a_in != b_in) clipped.push_back(a + (level - a[1]) / (b[1] - a[1]) * (b - a));
+  }
+  return clipped.size() < 3 ? 0 : polygon_area_centroid<Dim>(clipped).first;
+}
+
+}  // namespace mps
