@@ -275,6 +275,7 @@ RunSummary execute(Case& c, const fs::path& folder, bool quiet, std::vector<RunO
   summary.rigid = c.particles.count(ParticleKind::rigid);
   summary.radii = radius_facts(c.run.step);
   summary.wave_makers = c.wave_makers;
+  summary.bodies = c.bodies;
   summary.result.status = "running";
   write_summary(folder / "summary.json", summary);
 

@@ -139,10 +139,19 @@ class RigidBodies {
       BodyState<Dim>& s = next[b];
       s.force = force[b];
       s.moment = moment[b];
-      const Vec<Dim> acceleration = force[b] / body.mass + gravity;
+      // (m + m_a) a^{n+1} = F + m g + m_a a^n: an estimate of the added mass m_a = c m taken to the left side
+      // (and back, at the last step's acceleration, on the right): unchanged where the acceleration is
+      // steady, it stops the explicit coupling from overshooting when the fluid the body drags is heavier
+      // than the body
+      const Real c = body.added_mass;
+      const Vec<Dim> acceleration =
+          (force[b] + body.mass * gravity + c * body.mass * s.acceleration) / ((1 + c) * body.mass);
+      const Real angular = (moment[b] + c * body.inertia * s.angular_acceleration) / ((1 + c) * body.inertia);
       if (body.free.sway) s.velocity[0] += dt * acceleration[0];
       if (body.free.heave) s.velocity[1] += dt * acceleration[1];
-      if (body.free.roll) s.omega += dt * moment[b] / body.inertia;
+      if (body.free.roll) s.omega += dt * angular;
+      s.acceleration = acceleration;
+      s.angular_acceleration = angular;
       if (damping > 0) {
         s.velocity *= 1 - damping;
         s.omega *= 1 - damping;

@@ -29,6 +29,7 @@ struct RigidBody {
   Vec<Dim> centre = Vec<Dim>::Zero();  ///< centre of mass at the start [m]
   Real angle = 0;  ///< at the start (its particles are built turned), counter-clockwise [rad]
   BodyFreedom free;
+  Real added_mass = 0;            ///< c: the estimate of the added mass, c m and c I, of the coupling [-]
   std::vector<Vec<Dim>> outline;  ///< its surface at the start, a closed polygon, counter-clockwise [m]
 
   std::string label() const { return name.empty() ? key : "'" + name + "' (" + key + ")"; }
@@ -37,12 +38,14 @@ struct RigidBody {
 /// A body's motion at one time: its centre of mass, its angle from the start and their rates.
 template <int Dim>
 struct BodyState {
-  Vec<Dim> centre = Vec<Dim>::Zero();    ///< [m]
-  Real angle = 0;                        ///< from the start, counter-clockwise [rad]
-  Vec<Dim> velocity = Vec<Dim>::Zero();  ///< of the centre [m/s]
-  Real omega = 0;                        ///< counter-clockwise [rad/s]
-  Vec<Dim> force = Vec<Dim>::Zero();     ///< the fluid's pressure force at the last step [N/m]
-  Real moment = 0;                       ///< its moment about the centre, counter-clockwise [N m/m]
+  Vec<Dim> centre = Vec<Dim>::Zero();        ///< [m]
+  Real angle = 0;                            ///< from the start, counter-clockwise [rad]
+  Vec<Dim> velocity = Vec<Dim>::Zero();      ///< of the centre [m/s]
+  Real omega = 0;                            ///< counter-clockwise [rad/s]
+  Vec<Dim> force = Vec<Dim>::Zero();         ///< the fluid's pressure force at the last step [N/m]
+  Real moment = 0;                           ///< its moment about the centre, counter-clockwise [N m/m]
+  Vec<Dim> acceleration = Vec<Dim>::Zero();  ///< of the centre at the last step [m/s^2]
+  Real angular_acceleration = 0;             ///< [rad/s^2]
 };
 
 /// `r` turned counter-clockwise by `angle` in the x-y plane.

@@ -154,6 +154,13 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
       r.problem("end", fmt::format("is shorter than one time step dt = {:g} s", t.dt));
     t.output_interval = r.number("output_interval", t.end > 0 ? t.end / 20 : 0.05, non_negative);
     t.sensor_interval = r.number("sensor_interval", 0.0, non_negative);
+    t.output_times = r.number_list("output_times");
+    std::sort(t.output_times.begin(), t.output_times.end());
+    for (Real v : t.output_times)
+      if (!(v >= 0 && v <= t.end)) {
+        r.problem("output_times", fmt::format("{:g} s is not between 0 and time.end = {:g} s", v, t.end));
+        break;
+      }
     step.dt = t.dt > 0 ? t.dt : 1;
     r.finish();
   }

@@ -97,6 +97,7 @@ void read_body(TableReader r, Case& c, std::set<std::string>& names) {
       good_outline ? body.mass / area * polygon_polar_moment<2>(outline, body.centre) : 1.0;
   body.inertia = r.number("inertia", uniform_inertia, positive);
   const Real roll = r.number("roll", 0.0, between(-180, 180));
+  body.added_mass = r.number("added_mass", 0.0, between(0, 100));
   for (const std::string& held : r.texts("fixed")) {
     if (held == "sway")
       body.free.sway = false;

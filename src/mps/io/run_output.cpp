@@ -130,6 +130,17 @@ void write_summary(const std::filesystem::path& path, const RunSummary& s) {
     radii.insert(
         radius.name,
         toml::table{{"radius_l0", radius.radius_l0}, {"n0", radius.n0}, {"lambda_l0sq", radius.lambda_l0sq}});
+  toml::array bodies;
+  for (const auto& b : s.bodies)
+    bodies.push_back(toml::table{{"body", b.body},
+                                 {"particles", static_cast<int64_t>(b.particles)},
+                                 {"area", b.area},
+                                 {"mass", b.mass},
+                                 {"density", b.density},
+                                 {"inertia", b.inertia},
+                                 {"centre_of_mass", toml::array{b.centre[0], b.centre[1]}},
+                                 {"sinks", b.sinks},
+                                 {"archimedes_draft", b.draft}});
   toml::array wave_makers;
   for (const auto& w : s.wave_makers)
     wave_makers.push_back(toml::table{{"wall", w.wall},
@@ -192,6 +203,7 @@ void write_summary(const std::filesystem::path& path, const RunSummary& s) {
       {"neighbor_list_builds", r.list_builds},
       {"reference_values", radii},
       {"wave_makers", wave_makers},
+      {"bodies", bodies},
       {"settings", settings},
   };
   std::ostringstream out;

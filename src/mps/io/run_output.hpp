@@ -67,6 +67,7 @@ struct RunSummary {
   };
   std::vector<Radius> radii;
   std::vector<WaveMakerFacts> wave_makers;  ///< what linear theory expects of each wave maker
+  std::vector<BodyFacts> bodies;            ///< each floating body's mass, inertia and Archimedes draft
   RunResult result;
 };
 

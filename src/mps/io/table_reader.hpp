@@ -202,6 +202,22 @@ class TableReader {
     return out;
   }
 
+  /// An array of numbers of any length; empty when missing.
+  std::vector<Real> number_list(std::string_view key) {
+    const toml::node* node = find(key);
+    if (node == nullptr) return {};
+    const auto* array = node->as_array();
+    std::vector<Real> out;
+    if (array == nullptr ||
+        !std::all_of(array->begin(), array->end(), [](const toml::node& e) { return e.is_number(); })) {
+      problem(key, "expected an array of numbers");
+      return out;
+    }
+    for (const auto& e : *array)
+      out.push_back(e.is_integer() ? static_cast<double>(*e.value<int64_t>()) : *e.value<double>());
+    return out;
+  }
+
   /// An array of strings; empty when missing.
   std::vector<std::string> texts(std::string_view key) {
     const toml::node* node = find(key);

@@ -60,7 +60,11 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
     observer.on_sample(t, values);
     ++samples;
   };
-  auto snapshot = [&](Real t) { observer.on_snapshot(result.snapshots++, t, particles); };
+  Real last_snapshot = -1;
+  auto snapshot = [&](Real t) {
+    observer.on_snapshot(result.snapshots++, t, particles);
+    last_snapshot = t;
+  };
   // an event at t is due when t has reached the next multiple of the interval (to half a step)
   auto due = [dt](Real t, Real interval, Index done) {
     return interval <= 0 || t >= done * interval - 0.5 * dt;
@@ -68,6 +72,10 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
 
   snapshot(0);
   sample(0);
+  Index regular_snapshots = 1;  // those on the output interval (the extra output_times are not counted)
+  std::size_t next_extra = 0;
+  while (next_extra < settings.time.output_times.size() && settings.time.output_times[next_extra] < 0.5 * dt)
+    ++next_extra;
 
   long long iterations = 0;
   double unknowns = 0, surface = 0, fallbacks = 0, coarse_aggregates = 0;
@@ -139,8 +147,16 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
       result.max_gradient_fallbacks = std::max(result.max_gradient_fallbacks, report.gradient_fallbacks);
 
       if (due(t, settings.time.sensor_interval, samples)) sample(t);
-      if (settings.time.output_interval > 0 && due(t, settings.time.output_interval, result.snapshots))
-        snapshot(t);
+      // on the output interval, and at each of the extra output times
+      const bool regular =
+          settings.time.output_interval > 0 && due(t, settings.time.output_interval, regular_snapshots);
+      bool extra = false;
+      for (; next_extra < settings.time.output_times.size() &&
+             t >= settings.time.output_times[next_extra] - 0.5 * dt;
+           ++next_extra)
+        extra = true;
+      regular_snapshots += regular;
+      if (regular || extra) snapshot(t);
       Progress progress{s,
                         total_steps,
                         t,
@@ -169,8 +185,7 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   result.checks = monitor.checks();
   // the last state is always in the snapshots (the failing one too, to see what went wrong)
   const bool last_written =
-      result.status == "completed" && settings.time.output_interval > 0 && result.snapshots > 0 &&
-      std::abs((result.snapshots - 1) * settings.time.output_interval - result.end_time) < 0.5 * dt;
+      result.status == "completed" && std::abs(last_snapshot - result.end_time) < 0.5 * dt;
   if (!last_written && result.steps > 0) snapshot(result.end_time);
   observer.on_finish(result, particles);
   return result;

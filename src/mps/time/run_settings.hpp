@@ -12,10 +12,11 @@
 namespace mps {
 
 struct TimeSettings {
-  Real dt = 1e-4;               ///< [s]
-  Real end = 1;                 ///< simulated time at which the run stops [s]
-  Real output_interval = 0.05;  ///< between particle snapshots [s]; 0 writes only the first and the last
-  Real sensor_interval = 0;     ///< between sensor samples [s]; 0 samples every step
+  Real dt = 1e-4;                  ///< [s]
+  Real end = 1;                    ///< simulated time at which the run stops [s]
+  Real output_interval = 0.05;     ///< between particle snapshots [s]; 0 writes only the first and the last
+  Real sensor_interval = 0;        ///< between sensor samples [s]; 0 samples every step
+  std::vector<Real> output_times;  ///< extra snapshots at these times [s] (the step nearest each), increasing
 };
 
 /// How the still fluid is brought to rest at the start of a run (the lattice is not in equilibrium under
