@@ -28,6 +28,17 @@ class CommandLine(unittest.TestCase):
     def tearDown(self):
         shutil.rmtree(self.tmp, ignore_errors=True)
 
+    def assert_refused(self, case, key, words):
+        """`mps check` and `mps run` both refuse the case with exit code 2, naming the key with the words, and
+        the run creates no folder."""
+        for command in ("check", "run"):
+            out = os.path.join(self.tmp, "never")
+            r = mps(command, case, *(["--out", out] if command == "run" else []))
+            self.assertEqual(r.returncode, 2, (key, r.stdout, r.stderr))
+            self.assertIn(f"{key}: ", r.stderr, key)
+            self.assertIn(words, r.stderr, key)
+            self.assertFalse(os.path.exists(out))
+
     def test_check_prints_counts_reference_values_and_courant(self):
         r = mps("check", DAM)
         self.assertEqual(r.returncode, 0, r.stderr)
@@ -227,13 +238,7 @@ class CommandLine(unittest.TestCase):
              "sensor[1].wall", 'no wall is named "wal"'),
         ]
         for case, key, words in cases:
-            for command in ("check", "run"):
-                out = os.path.join(self.tmp, "never")
-                r = mps(command, case, *(["--out", out] if command == "run" else []))
-                self.assertEqual(r.returncode, 2, (key, r.stdout, r.stderr))
-                self.assertIn(f"{key}: ", r.stderr, key)
-                self.assertIn(words, r.stderr, key)
-                self.assertFalse(os.path.exists(out))
+            self.assert_refused(case, key, words)
         # a good one prints what linear theory expects of it
         r = mps("check", self.piston_case(sine))
         self.assertEqual(r.returncode, 0, r.stderr)
@@ -270,14 +275,7 @@ class CommandLine(unittest.TestCase):
              'no body is named "bx"'),
         ]
         for body, extra, key, words in cases:
-            case = self.body_case(body, extra)
-            for command in ("check", "run"):
-                out = os.path.join(self.tmp, "never")
-                r = mps(command, case, *(["--out", out] if command == "run" else []))
-                self.assertEqual(r.returncode, 2, (key, r.stdout, r.stderr))
-                self.assertIn(f"{key}: ", r.stderr, key)
-                self.assertIn(words, r.stderr, key)
-                self.assertFalse(os.path.exists(out))
+            self.assert_refused(self.body_case(body, extra), key, words)
         # a good one: its mass, inertia and draft; a dense one is accepted and said to sink
         r = mps("check", self.body_case(box))
         self.assertEqual(r.returncode, 0, r.stderr)

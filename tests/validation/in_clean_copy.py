@@ -39,7 +39,7 @@ def main():
         for f in project_files():
             os.makedirs(os.path.dirname(os.path.join(copy, f)), exist_ok=True)
             shutil.copy2(os.path.join(ROOT, f), os.path.join(copy, f))
-        assert not os.path.exists(os.path.join(tmp, "shared")), "the copy must have nothing beside it"
+        assert os.listdir(tmp) == ["mps"], "the copy must have nothing beside it"
         script = os.path.join(copy, "tests", "validation", name, "check.py")
         print(f"running {os.path.relpath(script, copy)} from a copy of the repository in {copy}", flush=True)
         done = subprocess.run([sys.executable, script, *arguments], cwd=copy)

@@ -116,20 +116,22 @@ class RigidBodies {
     const std::size_t n_bodies = bodies_.size();
     std::vector<Vec<Dim>> force(n_bodies, Vec<Dim>::Zero());
     std::vector<Real> moment(n_bodies, 0);
+    std::vector<Mat<Dim>> rotation(n_bodies, Mat<Dim>::Identity());  // R of each body's predicted angle
+    for (std::size_t b = 0; b < n_bodies; ++b) {
+      rotation[b](0, 0) = rotation[b](1, 1) = std::cos(predicted_[b].angle);
+      rotation[b](1, 0) = std::sin(predicted_[b].angle);
+      rotation[b](0, 1) = -rotation[b](1, 0);
+    }
     // in particle order, on one thread: the sums' bits do not depend on the thread count
     for (Index i = 0; i < p.n_active(); ++i) {
       if (!is_body_particle(p, i)) continue;
       const Vec<Dim>& a = area_[p.id[i]];
       if (a.isZero() || p.free_surface[i]) continue;  // a dry particle has P = 0 and carries nothing
       const auto b = p.group[i];
-      const Real angle = predicted_[b].angle;
       // A_f n_f and A_f d_f n_f n_f^T turned with the body: R a, R B R^T
-      Mat<Dim> rotation = Mat<Dim>::Identity();
-      rotation(0, 0) = rotation(1, 1) = std::cos(angle);
-      rotation(1, 0) = std::sin(angle);
-      rotation(0, 1) = -rotation(1, 0);
-      const Vec<Dim> f = p.pressure[i] * (rotation * a) -
-                         rotation * reach_[p.id[i]] * rotation.transpose() * Vec<Dim>(gradient(i));
+      const Mat<Dim>& r = rotation[b];
+      const Vec<Dim> f =
+          p.pressure[i] * (r * a) - r * reach_[p.id[i]] * r.transpose() * Vec<Dim>(gradient(i));
       force[b] += f;
       moment[b] += cross_z<Dim>(Vec<Dim>(p.position[i] - predicted_[b].centre), f);
     }
@@ -215,7 +217,7 @@ class RigidBodies {
         const ParticleKind kj = p.kind[j];
         if (kj == ParticleKind::fluid) continue;
         const bool other_body = is_body_particle(p, j);
-        if (other_body && (p.group[j] == p.group[i] || p.group[j] < p.group[i])) continue;  // each pair once
+        if (other_body && p.group[j] <= p.group[i]) continue;  // its own particles; each pair of bodies once
         if (!other_body && kj == ParticleKind::rigid) continue;
         const Vec<Dim> r = p.position[j] - p.position[i];
         const Real r2 = r.squaredNorm();

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "mps/core/types.hpp"
+#include "mps/core/planar.hpp"
 
 namespace mps {
 
@@ -47,31 +47,6 @@ struct BodyState {
   Vec<Dim> acceleration = Vec<Dim>::Zero();  ///< of the centre at the last step [m/s^2]
   Real angular_acceleration = 0;             ///< [rad/s^2]
 };
-
-/// `r` turned counter-clockwise by `angle` in the x-y plane.
-template <int Dim>
-Vec<Dim> turn(const Vec<Dim>& r, Real angle) {
-  const Real c = std::cos(angle), s = std::sin(angle);
-  Vec<Dim> out = r;
-  out[0] = c * r[0] - s * r[1];
-  out[1] = s * r[0] + c * r[1];
-  return out;
-}
-
-/// The z component of a x b in the x-y plane.
-template <int Dim>
-Real cross_z(const Vec<Dim>& a, const Vec<Dim>& b) {
-  return a[0] * b[1] - a[1] * b[0];
-}
-
-/// omega e_z x r.
-template <int Dim>
-Vec<Dim> spin(Real omega, const Vec<Dim>& r) {
-  Vec<Dim> out = Vec<Dim>::Zero();
-  out[0] = -omega * r[1];
-  out[1] = omega * r[0];
-  return out;
-}
 
 /// Signed area [m^2] and centroid of a closed polygon in the x-y plane (counter-clockwise: positive area).
 template <int Dim>

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "mps/boundary/wall_motion.hpp"
-#include "mps/core/types.hpp"
+#include "mps/core/planar.hpp"
 
 namespace mps {
 
@@ -40,14 +40,6 @@ enum class SurfaceCrossing {
   out_of_solid,  ///< back from the solid side to the fluid side
 };
 
-namespace detail {
-/// z component of the 2D cross product a x b.
-template <int Dim>
-Real cross2(const Vec<Dim>& a, const Vec<Dim>& b) {
-  return a[0] * b[1] - a[1] * b[0];
-}
-}  // namespace detail
-
 /// Whether the straight path from `from` to `to` crosses a segment of the surface at rest, and in which
 /// direction (the first crossing along the path); for a moving wall, pass the path in the wall's rest frame
 /// (`at_rest`). 2D only: in 3D (no wall surfaces yet) it is always `none`.
@@ -69,15 +61,15 @@ SurfaceCrossing crossing(const Wall<Dim>& wall, const Vec<Dim>& from, const Vec<
         continue;
       const Vec<2> e = b - a;
       // path from + t d meets segment a + u e: solve with 2D cross products
-      const Real denominator = detail::cross2<2>(d, e);
+      const Real denominator = cross_z<2>(d, e);
       if (denominator == 0) continue;  // parallel
       const Vec<2> w = a - from;
-      const Real t = detail::cross2<2>(w, e) / denominator;
-      const Real u = detail::cross2<2>(w, d) / denominator;
+      const Real t = cross_z<2>(w, e) / denominator;
+      const Real u = cross_z<2>(w, d) / denominator;
       if (!(t > 0 && t <= 1 && u >= 0 && u <= 1) || !(t < first)) continue;
       // the side `from` lies on: the solid is on the right of e when solid_on_right (cross(e, x - a) < 0); a
       // path that ends on the surface has crossed it (t = 1), one that starts there has not (t = 0)
-      const Real side = detail::cross2<2>(e, from - a);
+      const Real side = cross_z<2>(e, from - a);
       const bool from_fluid = wall.solid_on_right ? side > 0 : side < 0;
       first = t;
       found = from_fluid ? SurfaceCrossing::into_solid : SurfaceCrossing::out_of_solid;

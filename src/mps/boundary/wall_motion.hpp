@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "mps/core/types.hpp"
+#include "mps/core/planar.hpp"
 
 namespace mps {
 
@@ -77,34 +77,18 @@ struct WallMotion {
   std::pair<Vec<Dim>, Vec<Dim>> place(const Vec<Dim>& rest, Real t) const {
     const Real s = law.value(t), rate = law.rate(t);
     if (kind == Kind::translation) return {rest + s * direction, rate * direction};
-    const Real c = std::cos(s), sn = std::sin(s);
-    const Vec<Dim> r = rest - hinge;
-    Vec<Dim> x = hinge + r, v = Vec<Dim>::Zero();
-    x[0] = hinge[0] + c * r[0] - sn * r[1];
-    x[1] = hinge[1] + sn * r[0] + c * r[1];
-    v[0] = -rate * (x[1] - hinge[1]);
-    v[1] = rate * (x[0] - hinge[0]);
-    return {x, v};
+    const Vec<Dim> x = hinge + mps::turn<Dim>(Vec<Dim>(rest - hinge), s);
+    return {x, spin<Dim>(rate, Vec<Dim>(x - hinge))};
   }
   /// The point at rest that is at x at time t (the inverse of `place`).
   Vec<Dim> rest_of(const Vec<Dim>& x, Real t) const {
     const Real s = law.value(t);
     if (kind == Kind::translation) return x - s * direction;
-    const Real c = std::cos(s), sn = std::sin(s);
-    const Vec<Dim> r = x - hinge;
-    Vec<Dim> rest = x;
-    rest[0] = hinge[0] + c * r[0] + sn * r[1];
-    rest[1] = hinge[1] - sn * r[0] + c * r[1];
-    return rest;
+    return hinge + mps::turn<Dim>(Vec<Dim>(x - hinge), -s);
   }
   /// A direction at rest (a wall normal) turned with the wall at time t.
   Vec<Dim> turn(const Vec<Dim>& n, Real t) const {
-    if (kind == Kind::translation) return n;
-    const Real s = law.value(t), c = std::cos(s), sn = std::sin(s);
-    Vec<Dim> out = n;
-    out[0] = c * n[0] - sn * n[1];
-    out[1] = sn * n[0] + c * n[1];
-    return out;
+    return kind == Kind::translation ? n : mps::turn<Dim>(n, law.value(t));
   }
 };
 

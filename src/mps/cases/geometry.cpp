@@ -5,8 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "mps/bodies/rigid_body.hpp"
 #include "mps/core/error.hpp"
+#include "mps/core/planar.hpp"
 
 namespace mps {
 
@@ -166,18 +166,20 @@ std::vector<Vec<2>> body_points(const BodyShape& body, Real l0) {
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const Vec<2> x = start + l0 * Vec<2>(i, j);
-      if (inside_polygon(body.outline, x))
-        out.push_back(body.centre + turn<2>(Vec<2>(x - body.centre), body.angle));
+      if (inside_polygon(body.outline, x)) out.push_back(placed(body, x));
     }
   return out;
 }
 
 }  // namespace
 
+Vec<2> placed(const BodyShape& body, const Vec<2>& x) {
+  return body.centre + turn<2>(Vec<2>(x - body.centre), body.angle);
+}
+
 std::vector<Vec<2>> placed_outline(const BodyShape& body) {
   std::vector<Vec<2>> out;
-  for (const auto& x : body.outline)
-    out.push_back(body.centre + turn<2>(Vec<2>(x - body.centre), body.angle));
+  for (const auto& x : body.outline) out.push_back(placed(body, x));
   return out;
 }
 
@@ -259,8 +261,8 @@ ParticleSet<2> build_particles(const Geometry& geometry, Real l0) {
     for (const auto& x : points) {
       p.add(x, ParticleKind::rigid, static_cast<std::int32_t>(k));
       taken.add(x);
+      body_neighbourhood.add(x);
     }
-    for (const auto& x : points) body_neighbourhood.add(x);
   }
   for (std::size_t k = 0; k < geometry.fluid.size(); ++k) {
     const auto& block = geometry.fluid[k];

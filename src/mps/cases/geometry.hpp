@@ -41,7 +41,9 @@ struct Geometry {
   std::vector<BodyShape> bodies;
 };
 
-/// The outline of a body where its particles are: turned by its angle about its centre.
+/// A point of a body's unturned outline where it is: turned by the body's angle about its centre.
+Vec<2> placed(const BodyShape& body, const Vec<2>& x);
+/// The outline of a body where its particles are.
 std::vector<Vec<2>> placed_outline(const BodyShape& body);
 
 /// The polyline of a box whose inner faces are at lower and upper (open at the top when `open_top`).

@@ -2,11 +2,24 @@
 /// The readers of the case's sections, each next to the settings it fills (internal to io/).
 #include <set>
 #include <string>
+#include <string_view>
+
+#include <fmt/format.h>
 
 #include "mps/io/case.hpp"
 #include "mps/io/table_reader.hpp"
 
 namespace mps::io {
+
+/// Checks the `name` a table gave (letters, digits, '_', '-', '.'; not among `names`, which it joins), for
+/// the messages "is used by another <what>".
+inline void check_name(TableReader& r, const std::string& name, std::set<std::string>& names,
+                       std::string_view what) {
+  if (!valid_name(name))
+    r.problem("name", "use letters, digits, '_', '-' and '.' only");
+  else if (!names.insert(name).second)
+    r.problem("name", fmt::format("\"{}\" is used by another {}", name, what));
+}
 
 /// [pressure]: the scheme by name or by parts, its coefficients and the linear solver.
 void read_pressure(TableReader& r, Case& c);

@@ -44,12 +44,7 @@ void read_body(TableReader r, Case& c, std::set<std::string>& names) {
   RigidBody<2> body;
   body.key = fmt::format("body[{}]", k);
   body.name = r.text("name", std::nullopt);
-  if (r.has("name")) {
-    if (!valid_name(body.name))
-      r.problem("name", "use letters, digits, '_', '-' and '.' only");
-    else if (!names.insert(body.name).second)
-      r.problem("name", fmt::format("\"{}\" is used by another body", body.name));
-  }
+  if (r.has("name")) check_name(r, body.name, names, "body");
   enum class Shape { rectangle, polygon };
   const Shape shape =
       r.choice<Shape>("type", std::nullopt, {{"rectangle", Shape::rectangle}, {"polygon", Shape::polygon}});

@@ -152,10 +152,7 @@ void read_geometry(TableReader g, Case& c) {
     surface.key = fmt::format("geometry.wall[{}]", k);
     if (w.has("name")) {
       surface.name = w.text("name", std::nullopt);
-      if (!valid_name(surface.name))
-        w.problem("name", "use letters, digits, '_', '-' and '.' only");
-      else if (!wall_names.insert(surface.name).second)
-        w.problem("name", fmt::format("\"{}\" is used by another wall", surface.name));
+      check_name(w, surface.name, wall_names, "wall");
     }
     enum class Shape { box, polyline };
     const Shape shape =

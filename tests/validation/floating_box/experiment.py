@@ -96,32 +96,28 @@ for r in rows:
 
 plt = v.pyplot()
 title = "Hadzic et al. (2005) floating box, l0 = 0.005 m, dt = 1e-3 s"
-fig, axes = plt.subplots(2, 1, figsize=(11, 5.5), sharex=True)
-for ax, (column, name, label, unit) in zip(axes, SERIES[:2]):
-    for scheme, (summary, d, folder) in runs.items():
-        ax.plot(d["t"], d[column], lw=0.8, label=f"MPS {scheme}")
-    ax.plot(*data[name], "k.", ms=3, label="measured")
-    ax.set_ylabel(f"{label} [{unit}]")
-    ax.legend(fontsize=8, loc="upper left")
-axes[-1].set_xlabel("t [s]")
-fig.suptitle(f"{title}: wave elevation (Fig. 9)", fontsize=10)
-fig.tight_layout()
-fig.savefig(os.path.join(args.out, "fig9_elevation.png"), dpi=110)
-plt.close(fig)
 
-fig, axes = plt.subplots(3, 1, figsize=(11, 7.5), sharex=True)
-for ax, (column, name, label, unit) in zip(axes, SERIES[2:]):
-    for scheme, (summary, d, folder) in runs.items():
-        ax.plot(d["t"], d[column], lw=0.8, label=f"MPS {scheme}")
-    ax.plot(*data[name], "k.", ms=3, label="measured")
-    ax.set_ylabel(f"{label} [{unit}]")
-    ax.legend(fontsize=8, loc="upper left")
-axes[-1].set_xlabel("t [s]")
-axes[-1].set_xlim(5.5, 10)
-fig.suptitle(f"{title}: box motions (Figs. 10 and 11)", fontsize=10)
-fig.tight_layout()
-fig.savefig(os.path.join(args.out, "fig10_11_motions.png"), dpi=110)
-plt.close(fig)
+
+def plot_series(series, name, what, height, xlim=None):
+    """One panel per series: every scheme's record and the measured points."""
+    fig, axes = plt.subplots(len(series), 1, figsize=(11, height), sharex=True)
+    for ax, (column, data_name, label, unit) in zip(axes, series):
+        for scheme, (summary, d, folder) in runs.items():
+            ax.plot(d["t"], d[column], lw=0.8, label=f"MPS {scheme}")
+        ax.plot(*data[data_name], "k.", ms=3, label="measured")
+        ax.set_ylabel(f"{label} [{unit}]")
+        ax.legend(fontsize=8, loc="upper left")
+    axes[-1].set_xlabel("t [s]")
+    if xlim:
+        axes[-1].set_xlim(*xlim)
+    fig.suptitle(f"{title}: {what}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.out, name), dpi=110)
+    plt.close(fig)
+
+
+plot_series(SERIES[:2], "fig9_elevation.png", "wave elevation (Fig. 9)", 5.5)
+plot_series(SERIES[2:], "fig10_11_motions.png", "box motions (Figs. 10 and 11)", 7.5, xlim=(5.5, 10))
 
 # Fig. 12: the snapshots nearest 7.20 s and 7.54 s, particles coloured by pressure, the box's outline
 times = (7.20, 7.54)
