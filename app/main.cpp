@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
   std::string schemes, dts;
 
   auto* run = app.add_subcommand("run", "Run a case; outputs go to the run folder");
-  run->add_option("CASE", case_file, "case file (TOML)")->required()->check(CLI::ExistingFile);
+  run->add_option("CASE", case_file, "case file (TOML)")
+      ->required();  // a missing file: load_case says so, exit 2
   run->add_option("--out", out, "run folder (default: runs/<case name>)");
   run->add_option("--set", options.sets, "override a case key, e.g. --set time.dt=2e-4 (repeatable)")
       ->allow_extra_args(false);
@@ -32,12 +33,14 @@ int main(int argc, char** argv) {
 
   auto* check = app.add_subcommand(
       "check", "Validate a case; print its particle counts, n0, lambda and time-step figures");
-  check->add_option("CASE", case_file, "case file (TOML)")->required()->check(CLI::ExistingFile);
+  check->add_option("CASE", case_file, "case file (TOML)")
+      ->required();  // a missing file: load_case says so, exit 2
   check->add_option("--set", options.sets, "override a case key (repeatable)")->allow_extra_args(false);
 
   auto* st =
       app.add_subcommand("study", "Run a case with several schemes and time steps and compare one sensor");
-  st->add_option("CASE", case_file, "case file (TOML)")->required()->check(CLI::ExistingFile);
+  st->add_option("CASE", case_file, "case file (TOML)")
+      ->required();  // a missing file: load_case says so, exit 2
   st->add_option("--schemes", schemes, "comma-separated scheme names, or all (e.g. O-PND,P-PND-DF-HG)")
       ->required();
   st->add_option("--dt", dts, "comma-separated time steps [s] (e.g. 2e-3,2e-4)")->required();

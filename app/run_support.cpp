@@ -204,6 +204,9 @@ void print_case_facts(const Case& c) {
       "checks      speed bound {:.3g} m/s (3 sqrt(2 g H) unless set: warns once), fails above {:.3g} m/s or "
       "beyond {:.3g}% of the fluid lost\n",
       d.speed_bound, d.max_speed, 100 * d.max_lost_fraction);
+  if (s.shifting.coefficient > 0)
+    fmt::print("shifting    A = {:g} (dr = -A l0^2 grad C), at most {:g} l0 a step\n", s.shifting.coefficient,
+               s.shifting.limit);
   if (s.collision.enabled)
     fmt::print("collisions  below {:g} l0, restitution {:g}\n", s.collision.distance,
                s.collision.restitution);
@@ -252,6 +255,7 @@ void print_case_facts(const Case& c) {
 
 void prepare_run_folder(const fs::path& folder, const Case& c) {
   fs::create_directories(folder);
+  lock_run_folder(folder);  // before anything in it changes: two runs into one folder would mix their outputs
   clear_run_folder(folder);
   // the files the case reads (motion series), under the names its resolved case.toml gives them
   for (const auto& input : c.inputs)
@@ -290,7 +294,15 @@ RunSummary execute(Case& c, const fs::path& folder, bool quiet, std::vector<RunO
   summary.process_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - program_start).count();
   summary.peak_memory_bytes = peak_resident_bytes();
-  write_summary(folder / "summary.json", summary);
+  try {
+    write_summary(folder / "summary.json", summary);
+  } catch (const std::exception& e) {  // a full disk: the run's status is still printed, and its exit code
+    fmt::print(stderr, "error: {}\n", e.what());
+    if (summary.result.status == "completed") {
+      summary.result.status = "failed";
+      summary.result.reason = e.what();
+    }
+  }
   return summary;
 }
 
@@ -330,6 +342,10 @@ void print_run_report(const RunSummary& s, const fs::path& folder, bool quiet) {
     fmt::print("threads     {}, their shares of the particle loops (measured speeds): {}\n", s.threads,
                shares);
   }
+  if (r.thread_switches > 0)
+    fmt::print(
+        "threads     {} of {} steps ran on one thread: faster than {} on this machine now ({} trials)\n",
+        r.steps_on_one_thread, r.steps, s.threads, r.thread_trials);
   if (s.peak_memory_bytes > 0)
     fmt::print("memory      {:.1f} MB peak, {:.0f} B per particle\n", 1e-6 * s.peak_memory_bytes,
                static_cast<double>(s.peak_memory_bytes) / std::max<Index>(particles, 1));
@@ -361,6 +377,8 @@ int run(const fs::path& file, const std::string& out, const RunOptions& options)
     return report_input_error(file, e);
   }
   if (options.threads > 0) set_thread_count(options.threads);
+  // the thread count is the user's when given, else the governor's (all cores, or one on a busy machine)
+  c.run.adaptive_threads = options.threads <= 0;
   adaptive_shares() = !options.static_split;
   const fs::path folder = out.empty() ? fs::path("runs") / c.name : fs::path(out);
   try {

@@ -111,6 +111,7 @@ int study(const fs::path& file, const std::string& out, const RunOptions& option
   int failures = 0;
   for (const auto& combination : combinations) {
     Case c = load_case(file, combination.sets);
+    c.run.adaptive_threads = options.threads <= 0;
     const fs::path run_folder = folder / combination.folder_name;
     prepare_run_folder(run_folder, c);
     SeriesRecorder series(column);

@@ -30,6 +30,11 @@ mps_validation(cases cases long 7200)
 mps_validation(floating_box_quick floating_box ci 900 --quick)
 mps_validation(floating_box floating_box long 3600)
 mps_validation(hadzic_flap hadzic_flap long 7200)
+mps_validation(soak soak long 3600)
+
+# the case reader under libFuzzer for 30 s (its own clang build in build-fuzz/: tools/fuzz); longer runs by hand
+add_test(NAME fuzz.case_reader COMMAND ${PROJECT_SOURCE_DIR}/tools/fuzz 30)
+set_tests_properties(fuzz.case_reader PROPERTIES LABELS "ci" TIMEOUT 1200 PROCESSORS 2)
 
 find_program(CLANG_FORMAT NAMES clang-format clang-format-14)
 if(CLANG_FORMAT)

@@ -7,6 +7,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -350,6 +351,79 @@ class CommandLine(unittest.TestCase):
             self.assertEqual(r.returncode, 2, args)
             self.assertIn(words, r.stderr)
             self.assertFalse(os.path.exists(out))
+
+    def test_every_class_of_bad_input_gets_its_message(self):
+        """The table of docs/robustness.md: each class of bad input, its exit code and the words of its message."""
+        def case(text):
+            self.cases = getattr(self, "cases", 0) + 1
+            path = os.path.join(self.tmp, f"bad{self.cases}.toml")
+            with open(path, "w") as f:
+                f.write(text)
+            return path
+        with open(DAM) as f:
+            dam = f.read()
+        refused = [
+            (case(dam + "\n[time\n"), [], "bad1.toml: line", "line"),  # TOML syntax
+            (case(dam.replace("[particles]", "[particles]\nspacingg = 0.01")), [], "particles.spacingg",
+             "unknown key (did you mean 'particles.spacing'?)"),
+            (DAM, ["--set", "time.dt=-1"], "time.dt", "must be greater than 0"),  # out of range
+            (DAM, ["--set", "particles.spacing=1e-6"], "particles.spacing", "use a larger spacing"),  # 1e11 particles
+            (DAM, ["--set", "geometry.fluid[0].max=[5.0, 0.3]"], "geometry.fluid[0]", ""),  # inconsistent geometry
+        ]
+        for path, sets, key, words in refused:
+            for command in ("check", "run"):
+                out = os.path.join(self.tmp, "never")
+                r = mps(command, path, *sets, *(["--out", out] if command == "run" else []))
+                self.assertEqual(r.returncode, 2, (key, r.stdout, r.stderr))
+                self.assertIn(key, r.stderr)
+                self.assertIn(words, r.stderr, key)
+                self.assertFalse(os.path.exists(out))
+        # wrong type
+        r = mps("check", DAM, "--set", "time.end=\"long\"")
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("time.end: ", r.stderr)
+        # the case file: missing, or a folder
+        for path, words in ((os.path.join(self.tmp, "nowhere.toml"), "cannot be opened"), (self.tmp, "is a folder")):
+            r = mps("check", path)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn(words, r.stderr)
+        # an output folder that cannot be made (under a file)
+        blocker = os.path.join(self.tmp, "a_file")
+        open(blocker, "w").close()
+        r = mps("run", DAM, "--out", os.path.join(blocker, "run"), "--quiet", "--set", "time.end=0.001")
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertIn("cannot prepare the run folder", r.stderr)
+
+    def test_two_runs_into_one_folder_are_refused(self):
+        out = os.path.join(self.tmp, "run")
+        first = subprocess.Popen([MPS, "run", DAM, "--out", out, "--quiet", "--set", "time.end=0.3",
+                                  "--set", "output.snapshots=false"], stdout=subprocess.DEVNULL,
+                                 stderr=subprocess.DEVNULL)
+        for _ in range(200):  # until the first run has taken the folder
+            if os.path.exists(os.path.join(out, "summary.json")):
+                break
+            time.sleep(0.05)
+        second = mps("run", DAM, "--out", out, "--quiet", "--set", "time.end=0.001")
+        self.assertEqual(second.returncode, 3, second.stderr)
+        self.assertIn(f"another run (process {first.pid}) is writing into this folder", second.stderr)
+        self.assertEqual(first.wait(), 0)
+        self.assertEqual(mps_results.read_summary(out)["status"], "completed")
+        # once the first has ended the folder is free again
+        self.assertEqual(mps("run", DAM, "--out", out, "--quiet", "--set", "time.end=0.001").returncode, 0)
+
+    def test_a_full_disk_stops_the_run_with_a_clear_message(self):
+        disk = os.path.join(self.tmp, "disk")
+        os.makedirs(disk)
+        if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", disk], capture_output=True).returncode:
+            self.skipTest("a small file system cannot be mounted here (needs root)")
+        try:
+            out = os.path.join(disk, "run")
+            r = mps("run", DAM, "--out", out, "--quiet", "--set", "time.end=0.05", "--set", "time.output_interval=0.001")
+            self.assertEqual(r.returncode, 1, r.stderr)
+            self.assertIn("No space left on device", r.stderr)
+            self.assertIn("cannot write", r.stderr)
+        finally:
+            subprocess.run(["umount", disk])
 
     def test_results_do_not_depend_on_the_thread_count(self):
         # nor on the threads' shares of the loops: measured (the default) or equal (--static-split)

@@ -2,6 +2,7 @@ add_executable(mps_unit_tests
   core/particle_set_test.cpp
   core/parallel_test.cpp
   core/load_balance_test.cpp
+  core/thread_governor_test.cpp
   bodies/rigid_bodies_test.cpp
   boundary/collision_test.cpp
   boundary/wall_test.cpp
@@ -9,6 +10,7 @@ add_executable(mps_unit_tests
   time/run_monitor_test.cpp
   neighbors/neighbors_test.cpp
   operators/operators_test.cpp
+  operators/particle_shifting_test.cpp
   pressure/pressure_test.cpp
   pressure/free_surface_test.cpp
   io/case_reader_test.cpp

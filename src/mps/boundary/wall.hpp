@@ -26,7 +26,11 @@ struct Wall {
   bool solid_on_right = true;             ///< side of the solid, looking from one vertex to the next
   std::optional<WallMotion<Dim>> motion;  ///< none: the wall is fixed
 
-  std::size_t n_segments() const { return closed ? points.size() : points.size() - 1; }
+  /// (0 for fewer than two points: a wall the case reader has refused)
+  std::size_t n_segments() const {
+    if (points.size() < 2) return 0;
+    return closed ? points.size() : points.size() - 1;
+  }
   /// How messages name it: "'tank' (geometry.wall[0])", or the key alone.
   std::string label() const { return name.empty() ? key : "'" + name + "' (" + key + ")"; }
   /// The point of the wall's rest frame that is at x at time t (x itself for a fixed wall).

@@ -3,6 +3,7 @@
 /// text into these structs.
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mps/cases/geometry.hpp"
@@ -76,5 +77,10 @@ struct Case {
 /// Reads, overrides ("dotted.key=value") and validates a case, and builds its particles. Throws InputError
 /// with every problem found, each naming its key; nothing is written.
 Case load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides);
+
+/// The same for the text of a case file; `file` names it in messages, and the files it reads (a motion's
+/// series) are found relative to its folder.
+Case load_case_text(std::string_view text, const std::filesystem::path& file,
+                    const std::vector<std::string>& overrides);
 
 }  // namespace mps

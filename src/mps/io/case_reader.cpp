@@ -2,6 +2,7 @@
 /// particles built and what depends on them checked.
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -106,10 +107,50 @@ void read_pressure(TableReader& r, Case& c) {
 
 using namespace io;
 
+namespace {
+
+/// Most particles a case may have: a 2D case of 20 million particles needs some 30 GB.
+constexpr double kMaxParticles = 2e7;
+
+/// An upper bound of the particles a geometry makes at spacing l0: its fluid blocks and bodies by area, its
+/// walls by length and layers (overlaps counted twice).
+double estimated_particles(const Geometry& g, Real l0) {
+  double n = 0;
+  for (const auto& f : g.fluid) n += ((f.upper - f.lower).array() / l0 + 1).abs().prod();
+  for (const auto& w : g.walls) {
+    double length = 0;
+    for (std::size_t k = 0; k + 1 < w.points.size(); ++k) length += (w.points[k + 1] - w.points[k]).norm();
+    if (w.closed && w.points.size() > 2) length += (w.points.front() - w.points.back()).norm();
+    const double layers = w.wall_layers + w.dummy_layers;
+    n += (length / l0 + 4 * layers) * layers;
+  }
+  for (const auto& b : g.bodies) {
+    Vec<2> lower = Vec<2>::Constant(INFINITY), upper = Vec<2>::Constant(-INFINITY);
+    for (const auto& x : b.outline) lower = lower.cwiseMin(x), upper = upper.cwiseMax(x);
+    if (!b.outline.empty()) n += ((upper - lower).array() / l0 + 1).prod();
+  }
+  return n;
+}
+
+}  // namespace
+
 Case load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  std::error_code error;
+  if (std::filesystem::is_directory(file, error))
+    throw InputError(file.string(), "is a folder, not a case file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "cannot be opened for reading (missing, or no permission)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(file.string(), "could not be read to its end");
+  return load_case_text(text.str(), file, overrides);
+}
+
+Case load_case_text(std::string_view text, const std::filesystem::path& file,
+                    const std::vector<std::string>& overrides) {
   toml::table root;
   try {
-    root = toml::parse_file(file.string());
+    root = toml::parse(text, file.string());
   } catch (const toml::parse_error& e) {
     throw InputError(file.string(), fmt::format("line {}, column {}: {}", e.source().begin.line,
                                                 e.source().begin.column, e.description()));
@@ -204,6 +245,12 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
     r.finish();
   }
   {
+    TableReader r = top.table("shifting");
+    step.shifting.coefficient = r.number("coefficient", 0.0, non_negative);
+    step.shifting.limit = r.number("limit", 0.1, Range{0, 1, true, false});
+    r.finish();
+  }
+  {
     TableReader r = top.table("settling");
     auto& s = c.run.settling;
     s.method = r.choice<SettlingMethod>("method", "none",
@@ -249,7 +296,15 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
   top.finish();
   if (!problems.empty()) throw InputError(problems);
 
-  // geometry -> particles, then what depends on them
+  // geometry -> particles, then what depends on them; first an upper bound of their number, so that a spacing
+  // far too fine for the tank is refused before the memory runs out
+  const double estimate = estimated_particles(c.geometry, l0);
+  if (!(estimate <= kMaxParticles))
+    throw InputError(
+        "particles.spacing",
+        fmt::format("l0 = {:g} m gives about {:.3g} particles, more than the {:.3g} a case may have "
+                    "(some {:.0f} GB); use a larger spacing",
+                    l0, estimate, kMaxParticles, kMaxParticles * 1500 / 1e9));
   c.particles = build_particles(c.geometry, l0);
   for (std::size_t b = 0; b < c.bodies.size(); ++b)
     for (Index i = 0; i < c.particles.size(); ++i)

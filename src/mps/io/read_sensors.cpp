@@ -112,7 +112,8 @@ void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
       // the moment's point, at rest: by default the wall's lowest surface point (a wall's foot, a flap's
       // hinge)
       Vec<2> foot = Vec<2>::Zero();
-      if (force.wall >= 0) {
+      // (a wall whose points were refused has none: its problem is reported already)
+      if (force.wall >= 0 && !c.run.walls[force.wall].points.empty()) {
         const auto& points = c.run.walls[force.wall].points;
         foot = *std::min_element(points.begin(), points.end(),
                                  [](const Vec<2>& a, const Vec<2>& b) { return a[1] < b[1]; });

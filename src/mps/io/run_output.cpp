@@ -1,5 +1,12 @@
 #include "mps/io/run_output.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -15,7 +22,7 @@
 
 namespace mps {
 
-SensorCsv::SensorCsv(const std::filesystem::path& path, const std::vector<std::string>& names) {
+SensorCsv::SensorCsv(const std::filesystem::path& path, const std::vector<std::string>& names) : path_(path) {
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr) throw std::runtime_error("cannot write " + path.string());
   std::string header = "t";
@@ -37,8 +44,9 @@ void SensorCsv::append(double t, std::span<const double> values) {
 }
 
 void SensorCsv::flush() {
-  std::fflush(file_);
   last_flush_ = std::chrono::steady_clock::now();
+  if (std::fflush(file_) != 0 || std::ferror(file_))
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
 }
 
 template <int Dim>
@@ -50,7 +58,7 @@ RunFolderWriter<Dim>::RunFolderWriter(std::filesystem::path folder, bool snapsho
       csv_(folder_ / "sensors.csv", sensor_names),
       solver_(folder_ / "solver.csv",
               {"step", "ppe_iterations", "ppe_residual", "unknowns", "surface_particles", "list_builds",
-               "collisions", "gradient_fallbacks"}) {}
+               "collisions", "gradient_fallbacks", "step_seconds"}) {}
 
 template <int Dim>
 void RunFolderWriter<Dim>::on_snapshot(Index number, Real t, const ParticleSet<Dim>& p) {
@@ -74,7 +82,8 @@ void RunFolderWriter<Dim>::on_step(Index step, Real t, const StepReport& r) {
                            static_cast<double>(r.surface_particles),
                            static_cast<double>(r.list_builds),
                            static_cast<double>(r.collisions),
-                           static_cast<double>(r.gradient_fallbacks)};
+                           static_cast<double>(r.gradient_fallbacks),
+                           r.wall_seconds};
   solver_.append(t, values);
 }
 
@@ -168,6 +177,9 @@ void write_summary(const std::filesystem::path& path, const RunSummary& s) {
       {"git_commit", s.git_commit},
       {"threads", s.threads},
       {"thread_shares", shares},
+      {"thread_governor", toml::table{{"trials", r.thread_trials},
+                                      {"switches", r.thread_switches},
+                                      {"steps_on_one_thread", r.steps_on_one_thread}}},
       {"particles", toml::table{{"fluid", s.fluid},
                                 {"wall", s.wall},
                                 {"dummy", s.dummy},
@@ -217,6 +229,26 @@ long long peak_resident_bytes() {
   while (std::getline(status, line))
     if (line.rfind("VmHWM:", 0) == 0) return 1024LL * std::atoll(line.c_str() + 6);
   return 0;
+}
+
+void lock_run_folder(const std::filesystem::path& folder) {
+  const std::filesystem::path path = folder / ".mps.lock";
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw std::runtime_error(fmt::format("cannot create {}: {}", path.string(), std::strerror(errno)));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    char pid[32] = {};
+    const ssize_t n = ::pread(fd, pid, sizeof pid - 1, 0);
+    ::close(fd);
+    throw std::runtime_error(
+        fmt::format("another run (process {}) is writing into this folder; give another --out",
+                    n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : "?"));
+  }
+  const std::string me = std::to_string(::getpid());
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, me.data(), me.size(), 0) < 0) {
+    // the lock holds without the process number in it
+  }
+  // held until the process ends: the kernel releases it then, however the process ends
 }
 
 void clear_run_folder(const std::filesystem::path& folder) {

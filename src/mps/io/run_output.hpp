@@ -22,9 +22,11 @@ class SensorCsv {
   SensorCsv(const SensorCsv&) = delete;
   SensorCsv& operator=(const SensorCsv&) = delete;
   void append(double t, std::span<const double> values);
+  /// Throws std::runtime_error (with the system's reason: a full disk) when a write has failed.
   void flush();
 
  private:
+  std::filesystem::path path_;
   std::FILE* file_ = nullptr;
   std::chrono::steady_clock::time_point last_flush_;
 };
@@ -79,6 +81,10 @@ void write_summary(const std::filesystem::path& path, const RunSummary& summary)
 
 /// Removes the outputs of an earlier run from a folder (snapshots, pvd, csv, summary, case).
 void clear_run_folder(const std::filesystem::path& folder);
+
+/// Takes the run folder for this process (an exclusive lock on its `.mps.lock`, held until the process ends);
+/// throws std::runtime_error, naming the other process, when another run holds it.
+void lock_run_folder(const std::filesystem::path& folder);
 
 extern template class RunFolderWriter<2>;
 extern template class RunFolderWriter<3>;

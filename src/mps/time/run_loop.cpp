@@ -1,12 +1,15 @@
 #include "mps/time/run_loop.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "mps/core/error.hpp"
 #include "mps/core/parallel.hpp"
+#include "mps/core/thread_governor.hpp"
 
 namespace mps {
 
@@ -41,6 +44,26 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   result.particles = particles.size();
   // the loops' shares carry over from run to run; what they came to is reported per run (load_balance.hpp)
   balance_report().reset();
+  // the thread governor: on a machine already contended the run starts on one thread. Before the first
+  // parallel region of the run this thread is the run's only runnable one, so the others' are those of
+  // other processes; they contend when they and the run's threads outnumber the cores (two samples 2 ms
+  // apart)
+  const int threads_at_start = thread_count();
+  ThreadGovernor governor(settings.adaptive_threads ? threads_at_start : 1);
+  bool contended = false;
+  int busy_samples = 0;
+  const auto contended_at_start = [&] {
+    return runnable_threads() - 1 + threads_at_start > omp_get_num_procs();
+  };
+  if (governor.max_threads() > 1 && contended_at_start()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (contended_at_start()) {
+      governor.start_on_one_thread();
+      set_thread_count(1);
+      contended = true;
+      busy_samples = 2;
+    }
+  }
   SemiImplicitStep<Dim> step(settings.step, settings.walls, settings.bodies);
   step.initialize(particles);
   RunMonitor<Dim> monitor(settings, particles);
@@ -70,8 +93,6 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
     return interval <= 0 || t >= done * interval - 0.5 * dt;
   };
 
-  snapshot(0);
-  sample(0);
   Index regular_snapshots = 1;  // those on the output interval (the extra output_times are not counted)
   std::size_t next_extra = 0;
   while (next_extra < settings.time.output_times.size() && settings.time.output_times[next_extra] < 0.5 * dt)
@@ -84,6 +105,8 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   Real t = 0;
   const auto wall_start = StageTimer::Clock::now();
   try {
+    snapshot(0);
+    sample(0);
     for (s = 1; s <= total_steps; ++s) {
       if (stop != nullptr && stop->load()) {
         result.status = "interrupted";
@@ -92,8 +115,20 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
         break;
       }
       const Real t_begin = (s - 1) * dt;
-      const StepReport report =
+      if (settings.adaptive_threads && governor.threads() != thread_count())
+        set_thread_count(governor.threads());
+      const auto step_start = StageTimer::Clock::now();
+      StepReport report =
           step.advance(particles, settling_forcing(settings.settling, t_begin, dt), result.stages);
+      report.wall_seconds = std::chrono::duration<double>(StageTimer::Clock::now() - step_start).count();
+      // another process competing for a core: more threads runnable than this step's in two samples in a row
+      // (one every 4 steps; a read of /proc/stat costs about 20 us; a single sample may catch a passing one)
+      if (s % 4 == 0 && governor.max_threads() > 1) {
+        busy_samples = runnable_threads() > thread_count() ? busy_samples + 1 : 0;
+        contended = busy_samples >= 2;
+      }
+      governor.record(std::chrono::duration<double>(StageTimer::Clock::now() - step_start).count(),
+                      contended);
       t = s * dt;
       result.steps = s;
       result.end_time = t;
@@ -168,13 +203,18 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
       result.stages.add(Stage::sensors_output, clock);
     }
     if (s > total_steps) s = total_steps;
-  } catch (const SimulationError& e) {
+  } catch (
+      const std::runtime_error& e) {  // a SimulationError, or an output that cannot be written (disk full)
     result.status = "failed";
     result.reason = fmt::format("step {} (t = {:.6g} s): {}", s, s * dt, e.what());
     result.steps = s;
     result.end_time = s * dt;
   }
   result.wall_seconds = std::chrono::duration<double>(StageTimer::Clock::now() - wall_start).count();
+  set_thread_count(threads_at_start);
+  result.thread_trials = governor.trials();
+  result.thread_switches = governor.switches();
+  result.steps_on_one_thread = governor.steps_on_one_thread();
   const Index solved = std::max<Index>(1, result.steps);
   result.mean_iterations = static_cast<double>(iterations) / solved;
   result.mean_unknowns = unknowns / solved;
@@ -186,8 +226,16 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   // the last state is always in the snapshots (the failing one too, to see what went wrong)
   const bool last_written =
       result.status == "completed" && std::abs(last_snapshot - result.end_time) < 0.5 * dt;
-  if (!last_written && result.steps > 0) snapshot(result.end_time);
-  observer.on_finish(result, particles);
+  try {
+    if (!last_written && result.steps > 0) snapshot(result.end_time);
+    observer.on_finish(result, particles);
+  } catch (
+      const std::runtime_error& e) {  // the outputs cannot be completed (disk full): say so, keep the rest
+    if (result.status != "failed") {
+      result.status = "failed";
+      result.reason = fmt::format("at the end of the run: {}", e.what());
+    }
+  }
   return result;
 }
 

@@ -58,6 +58,8 @@ struct RunResult {
   /// each thread's share of the timed particle-loop work, weighted by time (empty on one thread or with equal
   /// shares)
   std::vector<double> thread_shares;
+  /// the thread governor (adaptive_threads): trials of the other thread count, switches, steps on one thread
+  long long thread_trials = 0, thread_switches = 0, steps_on_one_thread = 0;
 };
 
 /// Receives what a run produces. Every method has a default that does nothing.

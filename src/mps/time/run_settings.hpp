@@ -53,6 +53,9 @@ struct RunSettings {
   std::vector<Wall<Dim>> walls;        ///< the walls' surfaces, for the checks of the run
   std::vector<RigidBody<Dim>> bodies;  ///< the floating bodies
   std::vector<Sensor<Dim>> sensors;
+  /// Run each step on all threads or on one, whichever the governor finds faster (core/thread_governor.hpp);
+  /// off, every step uses all threads
+  bool adaptive_threads = false;
 };
 
 /// The forcing of the settling phase at time t.

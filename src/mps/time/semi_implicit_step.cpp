@@ -123,7 +123,13 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
   }
   t = timer.add(Stage::correction, t);
 
-  // 5. Bodies: the fluid's pressure force and moment, their new velocities (contacts resolved), their
+  // 5. Shifting (off unless the case asks): fluid particles down the concentration gradient
+  if (settings_.shifting.coefficient > 0) {
+    shift(p);
+    t = timer.add(Stage::correction, t);
+  }
+
+  // 6. Bodies: the fluid's pressure force and moment, their new velocities (contacts resolved), their
   // particles moved rigidly
   if (!bodies_.empty()) {
     const ContactSettings contact{settings_.collision.distance * settings_.spacing,
@@ -242,6 +248,18 @@ Index SemiImplicitStep<Dim>::correct(ParticleSet<Dim>& p) {
     p.position[i] += dt * du;
   });
   return fallbacks;
+}
+
+template <int Dim>
+void SemiImplicitStep<Dim>::shift(ParticleSet<Dim>& p) {
+  const auto s = stencil(p, settings_.radii.number_density);
+  const Real n0 = references_.number_density.n0;
+  auto& dr = scratch_vectors_;
+  dr.resize(p.n_active());
+  parallel_for(p.n_active(), [&](Index i) {
+    dr[i] = shift_at<Dim>(i, s, p.kind, p.free_surface, n0, settings_.spacing, settings_.shifting);
+  });
+  parallel_for(p.n_active(), [&](Index i) { p.position[i] += dr[i]; });
 }
 
 template class SemiImplicitStep<2>;

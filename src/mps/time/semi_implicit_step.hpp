@@ -51,6 +51,7 @@ class SemiImplicitStep {
   void compute_source(const ParticleSet<Dim>& p);
   SolveStats solve_pressure(ParticleSet<Dim>& p);
   Index correct(ParticleSet<Dim>& p);
+  void shift(ParticleSet<Dim>& p);
 
   StepSettings<Dim> settings_;
   std::vector<Wall<Dim>> walls_;

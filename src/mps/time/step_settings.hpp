@@ -1,6 +1,7 @@
 #pragma once
 /// Everything one semi-implicit step needs to know, in SI units (kernel radii and distances in units of l0).
 #include "mps/boundary/collision.hpp"
+#include "mps/operators/particle_shifting.hpp"
 #include "mps/pressure/free_surface.hpp"
 #include "mps/pressure/linear_solver.hpp"
 #include "mps/pressure/pressure_gradient.hpp"
@@ -30,6 +31,7 @@ struct StepSettings {
   SolverSettings solver;
   FreeSurfaceSettings free_surface;
   CollisionSettings collision;
+  ShiftingSettings shifting;
   Real neighbor_skin = 0.4;  ///< Verlet skin of the neighbour lists, in units of l0
 };
 
@@ -49,6 +51,7 @@ struct StepReport {
   Index gradient_fallbacks = 0;  ///< fluid particles where the corrected gradient fell back to zeroth order
   Index list_builds = 0;         ///< neighbour-list rebuilds during the step
   Index body_contacts = 0;       ///< contact impulses on floating bodies
+  double wall_seconds = 0;       ///< the step's wall time (set by the run loop) [s]
 };
 
 }  // namespace mps

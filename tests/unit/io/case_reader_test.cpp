@@ -236,3 +236,40 @@ TEST(CaseReader, SyntaxErrorsNameTheLine) {
 
 }  // namespace
 }  // namespace mps
+
+namespace mps {
+namespace {
+
+/// Inputs the fuzzer (tools/fuzz) found crashing the reader, reduced: each must be refused with its key.
+TEST(CaseReaderFuzzFindings, AWallWithoutPointsIsRefusedNotDereferenced) {
+  const std::string wall = "\n[[geometry.wall]]\nname = \"w\"\ntype = \"polyline\"\n";
+  const std::string cases[] = {
+      // a wall force about the foot of a wall whose points are missing
+      minimal + wall + "[[sensor]]\nname = \"f\"\ntype = \"wall_force\"\nwall = \"w\"\ncomponent = \"fx\"\n",
+      // a flap's hinge checked against a wall whose points are missing
+      minimal + wall +
+          "[geometry.wall.motion]\ntype = \"rotation\"\nhinge = [0.0, 0.0]\nlaw = \"sine\"\namplitude = 5.0\n"
+          "period = 1.0\n",
+  };
+  for (const auto& text : cases) {
+    try {
+      load_case_text(text, "/nonexistent/case.toml", {});
+      ADD_FAILURE() << "accepted:\n" << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("geometry.wall[1].points"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(CaseReaderFuzzFindings, ASpacingFarTooFineIsRefusedBeforeAnyParticleIsMade) {
+  try {
+    load_case_text(minimal, "/nonexistent/case.toml", {"particles.spacing=1e-7"});
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("particles.spacing: l0 = 1e-07 m gives about"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mps

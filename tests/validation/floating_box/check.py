@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Floating bodies in still water (tests/validation/floating_box/still_box.toml: the Hadzic box, 0.10 m x 0.05 m,
-3.4 kg/m, in a 2 m tank 0.20 m deep, l0 = 0.005 m, P-PND-DF-HG, settled by damping over 0.5 s), against
-Archimedes and the box's hydrostatics:
+3.4 kg/m, in a 2 m tank 0.20 m deep, l0 = 0.005 m, P-PND-DF-HG with c_s = 1 m/s, settled by damping over 0.5 s),
+against Archimedes and the box's hydrostatics:
   still      started at its draft: it stays at the Archimedes draft of 0.034 m within 5% (the mean over [1, 5] s,
              after the settling) and its roll stays under 1 degree for 5 s;
   released   started 0.01 m above its floating position (no settling: it would stop the box too): it heaves with
@@ -45,7 +45,7 @@ def extrema(t, x, smooth=0.05):
     return t[k], xs[k]
 
 
-c = v.Checks("floating box in still water: 0.10 m x 0.05 m, l0 = 0.005 m, P-PND-DF-HG")
+c = v.Checks("floating box in still water: 0.10 m x 0.05 m, l0 = 0.005 m, P-PND-DF-HG, c_s = 1 m/s")
 
 
 def completed(label, summary):
