@@ -342,9 +342,11 @@ void print_run_report(const RunSummary& s, const fs::path& folder, bool quiet) {
     fmt::print("threads     {}, their shares of the particle loops (measured speeds): {}\n", s.threads,
                shares);
   }
-  if (r.thread_switches > 0)
+  if (r.chose_one_thread)
     fmt::print(
-        "threads     {} of {} steps ran on one thread: faster than {} on this machine now ({} trials)\n",
+        "threads     {} of {} steps ran on one thread: another process kept a core busy, and one thread was "
+        "faster "
+        "than {} ({} trials)\n",
         r.steps_on_one_thread, r.steps, s.threads, r.thread_trials);
   if (s.peak_memory_bytes > 0)
     fmt::print("memory      {:.1f} MB peak, {:.0f} B per particle\n", 1e-6 * s.peak_memory_bytes,

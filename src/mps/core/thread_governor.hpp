@@ -48,6 +48,7 @@ class ThreadGovernor {
   void start_on_one_thread() {
     if (max_ == 1) return;
     chosen_ = 1;
+    chose_one_ = true;
     gap_ = settings_.back_gap;
   }
 
@@ -68,6 +69,7 @@ class ThreadGovernor {
       ++trials_;
       if (median(probe_) < (1 - settings_.advantage) * median(recent_)) {
         chosen_ = other();
+        chose_one_ = chose_one_ || chosen_ == 1;
         ++switches_;
         // on one thread, look again soon: the load that made the switch may pass
         gap_ = chosen_ == 1 ? settings_.back_gap : settings_.quiet_gap;
@@ -97,6 +99,8 @@ class ThreadGovernor {
   /// Of the steps recorded, those run on one thread (the trials' included).
   long long steps_on_one_thread() const { return steps_on_one_; }
   long long steps() const { return steps_; }
+  /// Whether it has chosen one thread at some time (not only tried it).
+  bool chose_one_thread() const { return chose_one_; }
 
  private:
   int other() const { return chosen_ == 1 ? max_ : 1; }
@@ -109,7 +113,7 @@ class ThreadGovernor {
   int max_, chosen_;
   int gap_, contended_gap_;
   int since_trial_ = 0;
-  bool probing_ = false;
+  bool probing_ = false, chose_one_ = false;
   std::vector<double> recent_, probe_;
   long long trials_ = 0, switches_ = 0, steps_on_one_ = 0, steps_ = 0;
 };

@@ -215,6 +215,7 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   result.thread_trials = governor.trials();
   result.thread_switches = governor.switches();
   result.steps_on_one_thread = governor.steps_on_one_thread();
+  result.chose_one_thread = governor.chose_one_thread();
   const Index solved = std::max<Index>(1, result.steps);
   result.mean_iterations = static_cast<double>(iterations) / solved;
   result.mean_unknowns = unknowns / solved;

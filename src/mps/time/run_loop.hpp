@@ -60,6 +60,7 @@ struct RunResult {
   std::vector<double> thread_shares;
   /// the thread governor (adaptive_threads): trials of the other thread count, switches, steps on one thread
   long long thread_trials = 0, thread_switches = 0, steps_on_one_thread = 0;
+  bool chose_one_thread = false;  ///< the governor chose one thread at some time (a busy machine)
 };
 
 /// Receives what a run produces. Every method has a default that does nothing.

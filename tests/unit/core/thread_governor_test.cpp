@@ -18,6 +18,7 @@ TEST(ThreadGovernor, AQuietMachineKeepsAllThreadsAndTriesOneRarely) {
   run(g, 20000, [](int threads) { return threads == 2 ? 1.0 : 1.8; });
   EXPECT_EQ(g.threads(), 2);
   EXPECT_EQ(g.switches(), 0);
+  EXPECT_FALSE(g.chose_one_thread());
   EXPECT_GT(g.trials(), 0);
   // the trials cost under 2% of the steps (the gap doubles while the choice stands)
   EXPECT_LT(static_cast<double>(g.steps_on_one_thread()) / g.steps(), 0.02);
@@ -29,6 +30,7 @@ TEST(ThreadGovernor, ABusyMachineMovesToOneThreadSoonAndBackWhenTheLoadPasses) {
       g, 1000, [](int threads) { return threads == 2 ? 2.6 : 1.0; }, true);
   EXPECT_EQ(g.threads(), 1);
   EXPECT_EQ(g.switches(), 1);
+  EXPECT_TRUE(g.chose_one_thread());
   // 12 steps on two, then one thread: no trial of two while the other core stays busy
   EXPECT_EQ(g.steps_on_one_thread(), 1000 - 12);
   run(g, 20000, [](int threads) { return threads == 2 ? 1.0 : 1.8; });
