@@ -42,7 +42,10 @@ def measured():
     out = {}
     for name in {s[1] for s in SERIES}:
         t = np.array([float(r[1]) for r in rows if r[0] == name])
-        out[name] = (t, np.array([float(r[2]) for r in rows if r[0] == name]))
+        x = np.array([float(r[2]) for r in rows if r[0] == name])
+        # the measured roll has the sense of the flap angle, which turns the flap counter-clockwise (the note in
+        # data/hadzic2005/README.md): its positive is counter-clockwise, the sensor's clockwise
+        out[name] = (t, -x if name == "roll" else x)
     return out
 
 
@@ -157,8 +160,9 @@ if "P-PND-DF-HG" in runs:
 
     within("x = 1.16 m: largest crest-to-trough height [m]", r["G1"]["height_or_range"], 0.0685, 0.10)
     within("heave: peak-to-peak [m]", r["heave"]["height_or_range"], 0.073, 0.20)
-    within("roll: most negative [deg]", r["roll"]["min"], -23.6, 0.30)
-    within("roll: most positive [deg]", r["roll"]["max"], 19.4, 0.30)
+    # the measured extremes -23.6 and +19.4 deg counter-clockwise are +23.6 and -19.4 clockwise
+    within("roll (clockwise): most negative [deg]", r["roll"]["min"], -19.4, 0.30)
+    within("roll (clockwise): most positive [deg]", r["roll"]["max"], 23.6, 0.30)
     t_end = data["sway"][0][-1]
     sim_end = float(np.interp(t_end, d["t"], d["sway"]))
     c.check("sway at the end of the measured record [m]", f"{sim_end:+.4f} / {data['sway'][1][-1]:+.4f}",
