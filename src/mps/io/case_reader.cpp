@@ -112,8 +112,8 @@ namespace {
 /// Most particles a case may have: a 2D case of 20 million particles needs some 30 GB.
 constexpr double kMaxParticles = 2e7;
 
-/// An upper bound of the particles a geometry makes at spacing l0: its fluid blocks and bodies by area, its
-/// walls by length and layers (overlaps counted twice).
+/// An upper bound of the particles a geometry makes at spacing l0: its fluid blocks and the boxes around its
+/// bodies by area, its walls by length and layers (overlaps counted twice).
 double estimated_particles(const Geometry& g, Real l0) {
   double n = 0;
   for (const auto& f : g.fluid) n += ((f.upper - f.lower).array() / l0 + 1).abs().prod();

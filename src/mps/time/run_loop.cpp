@@ -122,13 +122,12 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
           step.advance(particles, settling_forcing(settings.settling, t_begin, dt), result.stages);
       report.wall_seconds = std::chrono::duration<double>(StageTimer::Clock::now() - step_start).count();
       // another process competing for a core: more threads runnable than this step's in two samples in a row
-      // (one every 4 steps; a read of /proc/stat costs about 20 us; a single sample may catch a passing one)
+      // (one every 4 steps; a read of /proc/stat costs about 16 us; a single sample may catch a passing one)
       if (s % 4 == 0 && governor.max_threads() > 1) {
         busy_samples = runnable_threads() > thread_count() ? busy_samples + 1 : 0;
         contended = busy_samples >= 2;
       }
-      governor.record(std::chrono::duration<double>(StageTimer::Clock::now() - step_start).count(),
-                      contended);
+      governor.record(report.wall_seconds, contended);
       t = s * dt;
       result.steps = s;
       result.end_time = t;

@@ -13,9 +13,17 @@ void run(ThreadGovernor& g, int steps, Speed seconds, bool contended = false) {
   for (int s = 0; s < steps; ++s) g.record(seconds(g.threads()), contended);
 }
 
+/// A step's seconds on a quiet machine (two threads faster) and on a busy one (one thread faster).
+double quiet(int threads) {
+  return threads == 2 ? 1.0 : 1.8;
+}
+double busy(int threads) {
+  return threads == 2 ? 2.6 : 1.0;
+}
+
 TEST(ThreadGovernor, AQuietMachineKeepsAllThreadsAndTriesOneRarely) {
   ThreadGovernor g(2);
-  run(g, 20000, [](int threads) { return threads == 2 ? 1.0 : 1.8; });
+  run(g, 20000, quiet);
   EXPECT_EQ(g.threads(), 2);
   EXPECT_EQ(g.switches(), 0);
   EXPECT_FALSE(g.chose_one_thread());
@@ -26,14 +34,13 @@ TEST(ThreadGovernor, AQuietMachineKeepsAllThreadsAndTriesOneRarely) {
 
 TEST(ThreadGovernor, ABusyMachineMovesToOneThreadSoonAndBackWhenTheLoadPasses) {
   ThreadGovernor g(2);
-  run(
-      g, 1000, [](int threads) { return threads == 2 ? 2.6 : 1.0; }, true);
+  run(g, 1000, busy, true);
   EXPECT_EQ(g.threads(), 1);
   EXPECT_EQ(g.switches(), 1);
   EXPECT_TRUE(g.chose_one_thread());
   // 12 steps on two, then one thread: no trial of two while the other core stays busy
   EXPECT_EQ(g.steps_on_one_thread(), 1000 - 12);
-  run(g, 20000, [](int threads) { return threads == 2 ? 1.0 : 1.8; });
+  run(g, 20000, quiet);
   EXPECT_EQ(g.threads(), 2);
   EXPECT_EQ(g.switches(), 2);
 }
@@ -41,12 +48,12 @@ TEST(ThreadGovernor, ABusyMachineMovesToOneThreadSoonAndBackWhenTheLoadPasses) {
 TEST(ThreadGovernor, WithoutTheHintAQuietGapPasses) {
   // a machine that does not say it is contended: the first trial comes after the quiet gap
   ThreadGovernor g(2);
-  run(g, 2000, [](int threads) { return threads == 2 ? 2.6 : 1.0; });
+  run(g, 2000, busy);
   EXPECT_EQ(g.steps_on_one_thread(), 0);
-  run(g, 100, [](int threads) { return threads == 2 ? 2.6 : 1.0; });
+  run(g, 100, busy);
   EXPECT_EQ(g.threads(), 1);
   // and on one thread all are tried again after the back gap: still slower, so it stays on one
-  run(g, 1000, [](int threads) { return threads == 2 ? 2.6 : 1.0; });
+  run(g, 1000, busy);
   EXPECT_EQ(g.threads(), 1);
   EXPECT_GT(g.trials(), 2);
 }
@@ -62,11 +69,13 @@ TEST(ThreadGovernor, AContendedMachineOnWhichAllThreadsStillWinKeepsThem) {
 }
 
 TEST(ThreadGovernor, OutlyingStepsDoNotDecide) {
-  // one step in eight takes ten times as long at either count (a snapshot, a list rebuild): the medians
-  // still see that two threads are faster
+  // one step in fifty takes thirty times as long at either count (a snapshot, a list rebuild), with trials
+  // every few dozen steps (a contended machine): the medians still see that two threads are faster, where
+  // means of the same samples would move to one thread
   ThreadGovernor g(2);
   int s = 0;
-  run(g, 5000, [&](int threads) { return (threads == 2 ? 1.0 : 1.8) * (++s % 8 == 0 ? 10 : 1); });
+  run(
+      g, 20000, [&](int threads) { return quiet(threads) * (++s % 50 == 0 ? 30 : 1); }, true);
   EXPECT_EQ(g.switches(), 0);
   EXPECT_EQ(g.threads(), 2);
 }
@@ -74,10 +83,9 @@ TEST(ThreadGovernor, OutlyingStepsDoNotDecide) {
 TEST(ThreadGovernor, StartedOnOneThreadItTriesAllOnceACoreIsFree) {
   ThreadGovernor g(2);
   g.start_on_one_thread();
-  run(
-      g, 500, [](int threads) { return threads == 2 ? 2.6 : 1.0; }, true);
+  run(g, 500, busy, true);
   EXPECT_EQ(g.steps_on_one_thread(), 500);
-  run(g, 200, [](int threads) { return threads == 2 ? 1.0 : 1.8; });
+  run(g, 200, quiet);
   EXPECT_EQ(g.threads(), 2);
   EXPECT_EQ(g.switches(), 1);
 }
