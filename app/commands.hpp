@@ -13,6 +13,7 @@ struct RunOptions {
   int threads = 0;                ///< 0: all cores
   bool static_split = false;      ///< equal shares in every loop instead of the measured ones
   bool quiet = false;
+  double checkpoint_every = -1;  ///< simulated seconds between checkpoints; < 0: the case's
 };
 
 /// `mps check CASE`: validate and print what the case makes.
@@ -21,6 +22,8 @@ int check(const std::filesystem::path& file, const std::vector<std::string>& set
 /// `mps run CASE`: one run into `out` (default runs/<case name>).
 int run(const std::filesystem::path& file, const std::string& out, const RunOptions& options);
 
+/// `mps resume RUN_DIR`: a stopped run goes on from its newest whole checkpoint and appends to its outputs.
+int resume(const std::filesystem::path& folder, const RunOptions& options);
 /// `mps study CASE`: every scheme at every time step, one run folder each, then study.csv and one plot per
 /// dt.
 struct StudyOptions {
@@ -33,7 +36,8 @@ struct StudyOptions {
 int study(const std::filesystem::path& file, const std::string& out, const RunOptions& options,
           const StudyOptions& study);
 
-/// Set by SIGINT / SIGTERM: runs end cleanly at the next step.
+/// Set by SIGINT / SIGTERM: runs end cleanly at the next step, after a checkpoint (a second signal ends the
+/// process at once).
 extern std::atomic<bool> stop_requested;
 
 }  // namespace mps::app

@@ -1,4 +1,4 @@
-/// The mps command line: `run`, `check` and `study`. The only place that sees CLI11.
+/// The mps command line: `run`, `resume`, `check` and `study`. The only place that sees CLI11.
 #include <string>
 #include <vector>
 
@@ -30,6 +30,22 @@ int main(int argc, char** argv) {
                 "give every thread an equal share of each loop (default: shares adapted to the threads' "
                 "measured speeds)");
   run->add_flag("--quiet", options.quiet, "print nothing but errors");
+  run->add_option("--checkpoint-every", options.checkpoint_every,
+                  "simulated seconds between checkpoints (output.checkpoint_every; there is also one every "
+                  "10 minutes of wall time, and one when the run is stopped by Ctrl-C or SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+
+  std::string run_dir;
+  auto* resume = app.add_subcommand(
+      "resume",
+      "Continue a stopped run from its last checkpoint; its outputs go on as if it had never stopped");
+  resume->add_option("RUN_DIR", run_dir, "the run folder")->required();
+  resume->add_option("--threads", options.threads, "number of threads (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  resume->add_flag("--static-split", options.static_split,
+                   "give every thread an equal share of each loop (default: shares adapted to the threads' "
+                   "measured speeds)");
+  resume->add_flag("--quiet", options.quiet, "print nothing but errors");
 
   auto* check = app.add_subcommand(
       "check", "Validate a case; print its particle counts, n0, lambda and time-step figures");
@@ -75,6 +91,7 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) return mps::app::run(case_file, out, options);
     if (check->parsed()) return mps::app::check(case_file, options.sets);
+    if (resume->parsed()) return mps::app::resume(run_dir, options);
     if (st->parsed()) {
       study.schemes = split(schemes);
       study.dts = split(dts);

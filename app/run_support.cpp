@@ -25,8 +25,36 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// The first SIGINT or SIGTERM asks the run to stop after its step (and a checkpoint); a second ends the
+/// process at once (only async-signal-safe calls here).
 extern "C" void on_signal(int) {
-  stop_requested = true;
+  if (stop_requested.exchange(true)) {
+    constexpr char message[] =
+        "\nstopped at once (a second signal): the outputs end at the last checkpoint\n";
+    [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, message, sizeof message - 1);
+    ::_exit(130);
+  }
+  constexpr char message[] =
+      "\nstopping after this step, with a checkpoint (send the signal again to stop at once)\n";
+  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, message, sizeof message - 1);
+}
+
+void catch_stop_signals() {
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+/// What a checkpoint of this folder must match to go on: this build, the folder's case.toml and series,
+/// the particles the case builds.
+CheckpointIdentity identity_of(const Case& c, const fs::path& folder) {
+  static const std::string build = executable_fingerprint();
+  std::vector<fs::path> files{folder / "case.toml"};
+  for (const auto& input : c.inputs) files.push_back(folder / input.name);
+  return {build, std::string(git_commit()), files_fingerprint(files), particles_fingerprint(c.particles)};
 }
 
 std::string clock_text(double seconds) {
@@ -52,7 +80,7 @@ class ProgressPrinter : public RunObserver<2> {
       return;
     last_ = now;
     while (next_fraction_ <= fraction) next_fraction_ += 0.1;
-    const double rate = p.wall_seconds > 0 ? p.step / p.wall_seconds : 0;
+    const double rate = p.wall_seconds > 0 ? (p.step - p.first_step) / p.wall_seconds : 0;
     const double left = rate > 0 ? (p.total_steps - p.step) / rate : NAN;
     std::string line =
         fmt::format("t = {:.4f} / {:.4f} s  {:3.0f}%  step {}  {:.0f} steps/s  left {}  PPE {} it", p.time,
@@ -98,8 +126,14 @@ class ProgressPrinter : public RunObserver<2> {
 class Observers : public RunObserver<2> {
  public:
   explicit Observers(std::vector<RunObserver<2>*> all) : all_(std::move(all)) {}
+  void on_start(Index first_step) override {
+    for (auto* o : all_) o->on_start(first_step);
+  }
   void on_snapshot(Index n, Real t, const ParticleSet<2>& p) override {
     for (auto* o : all_) o->on_snapshot(n, t, p);
+  }
+  void on_checkpoint(Index s, Real t, const std::string& state) override {
+    for (auto* o : all_) o->on_checkpoint(s, t, state);
   }
   void on_sample(Real t, std::span<const Real> v) override {
     for (auto* o : all_) o->on_sample(t, v);
@@ -125,6 +159,18 @@ class Observers : public RunObserver<2> {
 };
 
 const auto program_start = std::chrono::steady_clock::now();
+
+/// Marks summary.json as running once the run has started (a resume refused before its first step leaves
+/// the summary of the run it would have continued).
+class RunningMark : public RunObserver<2> {
+ public:
+  RunningMark(const fs::path& file, const RunSummary& summary) : file_(file), summary_(summary) {}
+  void on_start(Index) override { write_summary(file_, summary_); }
+
+ private:
+  fs::path file_;
+  const RunSummary& summary_;
+};
 
 }  // namespace
 
@@ -263,7 +309,8 @@ void prepare_run_folder(const fs::path& folder, const Case& c) {
   write_file_atomically(folder / "case.toml", c.resolved_toml);
 }
 
-RunSummary execute(Case& c, const fs::path& folder, bool quiet, std::vector<RunObserver<2>*> extra) {
+RunSummary execute(Case& c, const fs::path& folder, bool quiet, std::vector<RunObserver<2>*> extra,
+                   const Checkpoint* resume) {
   std::vector<std::string> names;
   for (const auto& s : c.run.sensors) names.push_back(s.name);
   RunSummary summary;
@@ -281,16 +328,17 @@ RunSummary execute(Case& c, const fs::path& folder, bool quiet, std::vector<RunO
   summary.wave_makers = c.wave_makers;
   summary.bodies = c.bodies;
   summary.result.status = "running";
-  write_summary(folder / "summary.json", summary);
+  RunningMark running(folder / "summary.json", summary);
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  RunFolderWriter<2> writer(folder, c.output.snapshots, names);
+  catch_stop_signals();
+  RunFolderWriter<2> writer(folder, c.output.snapshots, names, identity_of(c, folder),
+                            resume != nullptr ? &resume->outputs : nullptr);
   ProgressPrinter progress(quiet);
-  std::vector<RunObserver<2>*> all{&writer, &progress};
+  std::vector<RunObserver<2>*> all{&running, &writer, &progress};
   all.insert(all.end(), extra.begin(), extra.end());
   Observers observers(all);
-  summary.result = run_simulation<2>(c.run, c.particles, observers, &stop_requested);
+  summary.result = run_simulation<2>(c.run, c.particles, observers, &stop_requested,
+                                     resume != nullptr ? &resume->state : nullptr);
   summary.process_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - program_start).count();
   summary.peak_memory_bytes = peak_resident_bytes();
@@ -317,6 +365,13 @@ void print_run_report(const RunSummary& s, const fs::path& folder, bool quiet) {
                  1e6 * r.wall_seconds / particle_steps);
   } else {
     fmt::print(stderr, "{}: {}\n", r.status == "failed" ? "error: the run failed at" : "stopped", r.reason);
+    if (r.status == "interrupted")
+      fmt::print(stderr, "            to go on from there: mps resume {}\n", folder.string());
+    else if (r.reason.find("cannot write") != std::string::npos && fs::exists(folder / "checkpoint.mps"))
+      fmt::print(stderr,
+                 "            its last checkpoint is whole: once there is room (or the folder is moved), mps "
+                 "resume {}\n",
+                 folder.string());
   }
   if (quiet) return;
   fmt::print(
@@ -371,17 +426,33 @@ int check(const fs::path& file, const std::vector<std::string>& sets) {
   }
 }
 
+namespace {
+
+/// The overrides of the options: --set, and --checkpoint-every as the key it sets.
+std::vector<std::string> overrides(const RunOptions& options) {
+  std::vector<std::string> sets = options.sets;
+  if (options.checkpoint_every >= 0)
+    sets.push_back(fmt::format("output.checkpoint_every={}", options.checkpoint_every));
+  return sets;
+}
+
+/// The thread count: the user's when given, else the governor's (all cores, or one on a busy machine).
+void choose_threads(Case& c, const RunOptions& options) {
+  if (options.threads > 0) set_thread_count(options.threads);
+  c.run.adaptive_threads = options.threads <= 0;
+  adaptive_shares() = !options.static_split;
+}
+
+}  // namespace
+
 int run(const fs::path& file, const std::string& out, const RunOptions& options) {
   Case c;
   try {
-    c = load_case(file, options.sets);
+    c = load_case(file, overrides(options));
   } catch (const InputError& e) {
     return report_input_error(file, e);
   }
-  if (options.threads > 0) set_thread_count(options.threads);
-  // the thread count is the user's when given, else the governor's (all cores, or one on a busy machine)
-  c.run.adaptive_threads = options.threads <= 0;
-  adaptive_shares() = !options.static_split;
+  choose_threads(c, options);
   const fs::path folder = out.empty() ? fs::path("runs") / c.name : fs::path(out);
   try {
     prepare_run_folder(folder, c);
@@ -394,6 +465,66 @@ int run(const fs::path& file, const std::string& out, const RunOptions& options)
     fmt::print("threads     {}\noutput      {}\n", thread_count(), folder.string());
   }
   const RunSummary summary = execute(c, folder, options.quiet);
+  print_run_report(summary, folder, options.quiet);
+  return exit_status(summary);
+}
+
+int resume(const fs::path& folder, const RunOptions& options) {
+  const fs::path file = folder / "case.toml";
+  if (!fs::is_directory(folder)) {
+    fmt::print(stderr, "error: cannot resume {}: no such run folder\n", folder.string());
+    return 2;
+  }
+  try {
+    lock_run_folder(folder);  // a run still writing into it is not resumed under its feet
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: cannot resume {}: {}\n", folder.string(), e.what());
+    return 3;
+  }
+  Case c;
+  try {
+    c = load_case(file, {});
+  } catch (const InputError& e) {
+    return report_input_error(file, e);
+  }
+  const auto refuse = [&](const std::string& why) {
+    fmt::print(stderr, "error: cannot resume {}: {}\n", folder.string(), why);
+    return 2;
+  };
+  FoundCheckpoint found;
+  try {
+    found = read_newest_checkpoint(folder);
+  } catch (const StateError& e) {
+    return refuse(e.what());
+  }
+  const CheckpointIdentity& was = found.checkpoint.identity;
+  const CheckpointIdentity now = identity_of(c, folder);
+  if (was.build != now.build)
+    return refuse(fmt::format(
+        "its checkpoint was written by another build of mps (commit {}, executable {}; this one is commit "
+        "{}, "
+        "executable {}): only the same build continues a run to the same bits. Resume it with that build, "
+        "or run the case again",
+        was.commit, was.build, now.commit, now.build));
+  if (was.case_fingerprint != now.case_fingerprint)
+    return refuse(
+        "its case.toml (or a series file it reads) is not the one the checkpoint was written for: it was "
+        "changed since. Put it back, or run the case again");
+  if (was.particles_fingerprint != now.particles_fingerprint)
+    return refuse("its case.toml does not build the particles the checkpointed run started from");
+  choose_threads(c, options);
+  if (!options.quiet) {
+    for (const auto& p : found.passed_over) fmt::print("passed over {}\n", p);
+    fmt::print("resuming    {} from step {} (t = {:.6g} s of {:g} s), {}\nthreads     {}\n", c.name,
+               found.checkpoint.step, found.checkpoint.time, c.run.time.end, found.file.filename().string(),
+               thread_count());
+  }
+  RunSummary summary;
+  try {
+    summary = execute(c, folder, options.quiet, {}, &found.checkpoint);
+  } catch (const StateError& e) {
+    return refuse(e.what());
+  }
   print_run_report(summary, folder, options.quiet);
   return exit_status(summary);
 }

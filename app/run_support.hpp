@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "mps/core/error.hpp"
 #include "mps/io/case.hpp"
+#include "mps/io/checkpoint_file.hpp"
 #include "mps/io/run_output.hpp"
 
 namespace mps::app {
@@ -21,8 +22,10 @@ void prepare_run_folder(const std::filesystem::path& folder, const Case& c);
 
 /// Runs a loaded case into a prepared folder (snapshots, sensors.csv, solver.csv, summary.json), with
 /// progress unless quiet, and with `extra` observers; returns the summary it wrote.
+/// With `resume` (a checkpoint of this folder, checked by `resume`), the run goes on from it and appends
+/// to the outputs.
 RunSummary execute(Case& c, const std::filesystem::path& folder, bool quiet,
-                   std::vector<RunObserver<2>*> extra = {});
+                   std::vector<RunObserver<2>*> extra = {}, const Checkpoint* resume = nullptr);
 
 /// The end-of-run report: status, cost, PPE statistics and the split of the time over the stages.
 void print_run_report(const RunSummary& s, const std::filesystem::path& folder, bool quiet);

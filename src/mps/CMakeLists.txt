@@ -17,6 +17,7 @@ add_library(mps_lib STATIC
   cases/wall_motion_check.cpp
   io/atomic_file.cpp
   io/case_reader.cpp
+  io/checkpoint_file.cpp
   io/read_bodies.cpp
   io/read_geometry.cpp
   io/read_sensors.cpp

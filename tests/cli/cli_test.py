@@ -3,7 +3,9 @@
 lose nothing, progress output, and runs that do not depend on the thread count."""
 import json
 import os
+import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -411,19 +413,194 @@ class CommandLine(unittest.TestCase):
         # once the first has ended the folder is free again
         self.assertEqual(mps("run", DAM, "--out", out, "--quiet", "--set", "time.end=0.001").returncode, 0)
 
-    def test_a_full_disk_stops_the_run_with_a_clear_message(self):
+    def test_a_full_disk_stops_the_run_with_a_clear_message_and_a_valid_checkpoint(self):
         disk = os.path.join(self.tmp, "disk")
         os.makedirs(disk)
-        if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=400k", "tmpfs", disk], capture_output=True).returncode:
+        if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=3m", "tmpfs", disk], capture_output=True).returncode:
             self.skipTest("a small file system cannot be mounted here (needs root)")
+        settings = ("--set", "time.end=0.05", "--set", "time.output_interval=0.002")
         try:
+            # snapshots of 390 kB every 0.002 s and checkpoints of 440 kB every 0.003 s fill 3 MB by t = 0.01 s
             out = os.path.join(disk, "run")
-            r = mps("run", DAM, "--out", out, "--quiet", "--set", "time.end=0.05", "--set", "time.output_interval=0.001")
+            r = mps("run", DAM, "--out", out, "--quiet", "--checkpoint-every", "0.003", *settings)
             self.assertEqual(r.returncode, 1, r.stderr)
             self.assertIn("No space left on device", r.stderr)
             self.assertIn("cannot write", r.stderr)
+            self.assertEqual(mps_results.read_summary(out)["status"], "failed")
+            self.assertTrue(os.path.exists(os.path.join(out, "checkpoint.mps")), os.listdir(out))
+            # moved to a disk with room, the run goes on from its last checkpoint to the end
+            moved = os.path.join(self.tmp, "moved")
+            shutil.copytree(out, moved)
         finally:
             subprocess.run(["umount", disk])
+        r = mps("resume", moved, "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        reference = os.path.join(self.tmp, "reference")
+        self.assertEqual(mps("run", DAM, "--out", reference, "--quiet", *settings).returncode, 0)
+        self.assert_same_outputs(reference, moved)
+
+    # checkpoints and resume: a dam break of 200 steps, snapshots every 0.01 s, the reference run uninterrupted
+    SHORT = ("--set", "time.end=0.06", "--set", "time.output_interval=0.01")
+
+    def reference_run(self):
+        out = os.path.join(self.tmp, "uninterrupted")
+        r = mps("run", DAM, "--out", out, "--quiet", "--threads", "2", *self.SHORT)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return out
+
+    def assert_same_outputs(self, a, b):
+        """The sensors, the collection and every snapshot of b are those of a, to the bit."""
+        def outputs(folder):
+            return sorted(n for n in os.listdir(folder)
+                          if n in ("sensors.csv", "particles.pvd") or (n.startswith("particles_") and n.endswith(".vtu")))
+        self.assertEqual(outputs(a), outputs(b))
+        for name in outputs(a):
+            with open(os.path.join(a, name), "rb") as fa, open(os.path.join(b, name), "rb") as fb:
+                self.assertTrue(fa.read() == fb.read(), f"{name} differs")
+        # solver.csv too, but for its step_seconds (a clock)
+        def solver_rows(folder):
+            with open(os.path.join(folder, "solver.csv")) as f:
+                return [line.rsplit(",", 1)[0] for line in f]
+        self.assertEqual(solver_rows(a), solver_rows(b))
+
+    def start_run(self, out, *extra):
+        with open(os.path.join(self.tmp, os.path.basename(out) + ".log"), "w") as log:  # the child keeps its own
+            return subprocess.Popen([MPS, "run", DAM, "--out", out, "--threads", "2", *self.SHORT, *extra],
+                                    stdout=log, stderr=subprocess.STDOUT, text=True)
+
+    def wait_for(self, process, condition, what):
+        for _ in range(2000):
+            if condition():
+                return
+            if process.poll() is not None:
+                self.fail(f"the run ended (status {process.returncode}) before {what}")
+            time.sleep(0.005)
+        self.fail(f"no {what} after 10 s")
+
+    def test_a_killed_run_resumes_from_its_checkpoint_to_the_same_bits_on_another_thread_count(self):
+        reference = self.reference_run()
+        out = os.path.join(self.tmp, "killed")
+        run = self.start_run(out, "--checkpoint-every", "0.02")
+        previous = os.path.join(out, "checkpoint.previous.mps")
+        self.wait_for(run, lambda: os.path.exists(previous), "a second checkpoint")
+        run.kill()  # SIGKILL: nothing of the run's own runs after this
+        run.wait()
+        self.assertEqual(mps_results.read_summary(out)["status"], "running")  # as the kill left it
+        r = mps("resume", out, "--threads", "1")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("resuming    dam_break from step 133 ", r.stdout)
+        self.assert_same_outputs(reference, out)
+        s = mps_results.read_summary(out)
+        self.assertEqual((s["status"], s["steps"]), ("completed", 200))
+        self.assertGreater(s["resumed_at_step"], 0)
+        # a completed run keeps no checkpoint
+        self.assertEqual([n for n in os.listdir(out) if n.startswith("checkpoint")], [])
+        r = mps("resume", out)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("no checkpoint to resume from", r.stderr)
+
+    def test_a_floating_body_in_the_waves_of_a_flap_resumes_to_the_same_bits(self):
+        # the body's state, the flap's series motion and its copy in the run folder go on from the checkpoint
+        case = os.path.join(ROOT, "cases", "floating_box.toml")
+        coarse = ("--set", "particles.spacing=0.01", "--set", "time.end=0.12", "--set", "time.output_interval=0.04",
+                  "--set", "time.output_times=[]")
+        reference = os.path.join(self.tmp, "box")
+        r = mps("run", case, "--out", reference, "--quiet", *coarse)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        out = os.path.join(self.tmp, "box_killed")
+        run = subprocess.Popen([MPS, "run", case, "--out", out, "--quiet", "--checkpoint-every", "0.04", *coarse])
+        self.wait_for(run, lambda: os.path.exists(os.path.join(out, "checkpoint.previous.mps")), "two checkpoints")
+        run.kill()
+        run.wait()
+        r = mps("resume", out, "--threads", "1")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("resuming    floating_box from step 80 ", r.stdout)
+        self.assert_same_outputs(reference, out)
+
+    def test_ctrl_c_and_sigterm_stop_after_a_checkpoint_and_the_run_resumes(self):
+        reference = self.reference_run()
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            out = os.path.join(self.tmp, sig.name)
+            run = self.start_run(out)  # no periodic checkpoints: the signal's is the only one
+            sensors = os.path.join(out, "sensors.csv")
+            self.wait_for(run, lambda: os.path.exists(sensors) and os.path.getsize(sensors) > 600, "samples")
+            run.send_signal(sig)
+            self.assertEqual(run.wait(), 130, sig.name)
+            with open(os.path.join(self.tmp, sig.name + ".log")) as f:
+                log = f.read()
+            self.assertIn("stopping after this step, with a checkpoint", log)
+            self.assertIn(f"to go on from there: mps resume {out}", log)
+            s = mps_results.read_summary(out)
+            self.assertEqual(s["status"], "interrupted", sig.name)
+            self.assertEqual(s["checkpoints"], 1)
+            self.assertLess(s["steps"], 200)
+            self.assertTrue(os.path.exists(os.path.join(out, "checkpoint.mps")))
+            r = mps("resume", out, "--quiet")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assert_same_outputs(reference, out)
+
+    def test_a_second_signal_stops_at_once(self):
+        # a run whose steps take long enough that the second signal lands inside one
+        case = os.path.join(ROOT, "cases", "wave_impact_wall.toml")
+        out = os.path.join(self.tmp, "twice")
+        run = subprocess.Popen([MPS, "run", case, "--out", out, "--set", "particles.spacing=0.004"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        summary = os.path.join(out, "summary.json")
+        self.wait_for(run, lambda: os.path.exists(summary), "the run's start")
+        time.sleep(0.5)
+        run.send_signal(signal.SIGINT)
+        time.sleep(0.002)
+        run.send_signal(signal.SIGINT)
+        _, err = run.communicate(timeout=30)
+        self.assertEqual(run.returncode, 130, err)
+        self.assertIn("stopped at once (a second signal)", err)
+        self.assertEqual(mps_results.read_summary(out)["status"], "running")  # nothing more was written
+
+    def test_a_checkpoint_that_is_not_this_runs_is_refused_and_a_torn_one_passed_over(self):
+        out = os.path.join(self.tmp, "stopped")
+        run = self.start_run(out, "--checkpoint-every", "0.02")
+        self.wait_for(run, lambda: os.path.exists(os.path.join(out, "checkpoint.previous.mps")), "two checkpoints")
+        run.kill()
+        run.wait()
+        def files(folder):
+            result = {}
+            for n in sorted(os.listdir(folder)):
+                if n == ".mps.lock":  # the process number of the last one to take the folder
+                    continue
+                with open(os.path.join(folder, n), "rb") as f:
+                    result[n] = f.read()
+            return result
+        # another case: its case.toml changed in the folder
+        case = os.path.join(out, "case.toml")
+        with open(case) as f:
+            text = f.read()
+        with open(case, "w") as f:
+            f.write(re.sub(r"kinematic_viscosity = .*", "kinematic_viscosity = 2e-06", text))
+        before = files(out)
+        r = mps("resume", out)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("its case.toml (or a series file it reads) is not the one the checkpoint was written for",
+                      r.stderr)
+        self.assertEqual(files(out), before, "a refused resume changes nothing")
+        with open(case, "w") as f:
+            f.write(text)
+        # another build: the same program with one byte more
+        other = os.path.join(self.tmp, "mps_other")
+        shutil.copy(MPS, other)
+        with open(other, "ab") as f:
+            f.write(b"\0")
+        r = subprocess.run([other, "resume", out], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("its checkpoint was written by another build of mps", r.stderr)
+        # a torn newest checkpoint: the one before serves
+        newest = os.path.join(out, "checkpoint.mps")
+        with open(newest, "r+b") as f:
+            f.truncate(os.path.getsize(newest) // 2)
+        r = mps("resume", out, "--threads", "1")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("passed over checkpoint.mps: damaged or cut short", r.stdout)
+        self.assertIn("from step 67 ", r.stdout)
+        self.assert_same_outputs(self.reference_run(), out)
 
     def test_results_do_not_depend_on_the_thread_count(self):
         # nor on the threads' shares of the loops: measured (the default) or equal (--static-split)

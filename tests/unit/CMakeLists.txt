@@ -15,6 +15,7 @@ add_executable(mps_unit_tests
   pressure/free_surface_test.cpp
   io/case_reader_test.cpp
   io/series_file_test.cpp
+  io/checkpoint_file_test.cpp
   sensors/time_series_test.cpp)
 target_link_libraries(mps_unit_tests PRIVATE mps_lib GTest::gtest_main)
 gtest_discover_tests(mps_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -26,6 +26,7 @@
 #include "mps/bodies/rigid_body.hpp"
 #include "mps/core/parallel.hpp"
 #include "mps/core/particle_set.hpp"
+#include "mps/core/state_archive.hpp"
 #include "mps/neighbors/neighbor_list.hpp"
 
 namespace mps {
@@ -90,6 +91,26 @@ class RigidBodies {
   std::span<const RigidBody<Dim>> bodies() const { return bodies_; }
   /// Each body's state at the end of the last step (at the start before the first).
   std::span<const BodyState<Dim>> states() const { return state_; }
+
+  /// Each body's state (checkpoints); the rest is the case's.
+  void save_state(StateWriter& w) const {
+    w.section("bodies");
+    w.put<std::uint64_t>(state_.size());
+    for (const auto& s : state_) {
+      w.put(s.centre), w.put(s.angle), w.put(s.velocity), w.put(s.omega);
+      w.put(s.force), w.put(s.moment), w.put(s.acceleration), w.put(s.angular_acceleration);
+    }
+  }
+
+  void load_state(StateReader& r) {
+    r.section("bodies");
+    if (r.get<std::uint64_t>() != state_.size())
+      throw StateError("the checkpoint holds another number of bodies than the case");
+    for (auto& s : state_) {
+      r.get(s.centre), r.get(s.angle), r.get(s.velocity), r.get(s.omega);
+      r.get(s.force), r.get(s.moment), r.get(s.acceleration), r.get(s.angular_acceleration);
+    }
+  }
 
   /// Places every body's particles at its state (at the start of a run).
   void place(ParticleSet<Dim>& p) const { place(p, state_); }

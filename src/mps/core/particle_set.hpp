@@ -8,6 +8,7 @@
 
 #include "mps/core/parallel.hpp"
 #include "mps/core/particle_kind.hpp"
+#include "mps/core/state_archive.hpp"
 #include "mps/core/types.hpp"
 
 namespace mps {
@@ -80,6 +81,40 @@ class ParticleSet {
     permute(free_surface, order);
     permute(id, order);
     permute(group, order);
+  }
+
+  /// Writes every array, in the current order, and the active count (checkpoints).
+  void save_state(StateWriter& w) const {
+    w.section("particles");
+    w.put_vector(position);
+    w.put_vector(velocity);
+    w.put_vector(pressure);
+    w.put_vector(number_density);
+    w.put_vector(kind);
+    w.put_vector(free_surface);
+    w.put_vector(id);
+    w.put_vector(group);
+    w.put<Index>(n_active_);
+  }
+
+  /// Reads what save_state wrote; the set must be that of the same case (the same particles, in any order).
+  void load_state(StateReader& r) {
+    r.section("particles");
+    const Index n = size();
+    r.get_vector(position);
+    r.get_vector(velocity);
+    r.get_vector(pressure);
+    r.get_vector(number_density);
+    r.get_vector(kind);
+    r.get_vector(free_surface);
+    r.get_vector(id);
+    r.get_vector(group);
+    r.get(n_active_);
+    const auto same = [n](std::size_t k) { return static_cast<Index>(k) == n; };
+    if (!same(position.size()) || !same(velocity.size()) || !same(pressure.size()) ||
+        !same(number_density.size()) || !same(kind.size()) || !same(free_surface.size()) ||
+        !same(id.size()) || !same(group.size()) || n_active_ < 0 || n_active_ > n)
+      throw StateError("the checkpoint holds another number of particles than the case builds");
   }
 
   /// Moves the active particles for which `leaves(i)` holds behind the active range; returns how many left.

@@ -44,6 +44,9 @@ class StageTimer {
     for (double s : seconds_) t += s;
     return t;
   }
+  /// Every stage's seconds (checkpoints carry them over to the resumed run).
+  std::array<double, static_cast<int>(Stage::count)>& all_seconds() { return seconds_; }
+  const std::array<double, static_cast<int>(Stage::count)>& all_seconds() const { return seconds_; }
 
  private:
   std::array<double, static_cast<int>(Stage::count)> seconds_{};

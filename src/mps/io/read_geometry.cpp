@@ -80,8 +80,11 @@ void read_motion(TableReader m, Case& c, Wall<2>& wall, std::size_t k) {
       motion.law.form = MotionLaw::Form::series;
       motion.law.times = s.times;
       for (Real v : s.values) motion.law.values.push_back(sign * unit * v);
-      // the run folder keeps a copy, which its case.toml names
-      const std::string name = fmt::format("motion_wall{}_{}", k, path.filename().string());
+      // the run folder keeps a copy, which its case.toml names (a run folder's own case.toml names its copy
+      // already: the name is kept)
+      const std::string prefix = fmt::format("motion_wall{}_", k);
+      const std::string given = path.filename().string();
+      const std::string name = given.starts_with(prefix) ? given : prefix + given;
       c.inputs.push_back({path, name});
       m.set("file", name);
       m.set("column", s.column);

@@ -31,6 +31,27 @@ SensorCsv::SensorCsv(const std::filesystem::path& path, const std::vector<std::s
   flush();
 }
 
+SensorCsv::SensorCsv(const std::filesystem::path& path, std::uint64_t keep_bytes) : path_(path) {
+  std::error_code error;
+  const auto size = std::filesystem::file_size(path, error);
+  if (error || size < keep_bytes)
+    throw std::runtime_error(fmt::format("{} is {} than at the checkpoint: it was changed since",
+                                         path.string(),
+                                         error ? "missing, or no longer readable" : "shorter"));
+  std::filesystem::resize_file(path, keep_bytes);
+  file_ = std::fopen(path.c_str(), "a");
+  if (file_ == nullptr) throw std::runtime_error("cannot write " + path.string());
+  last_flush_ = std::chrono::steady_clock::now();
+}
+
+std::uint64_t SensorCsv::flushed_size() {
+  flush();
+  const long at = std::ftell(file_);
+  if (at < 0)
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
+  return static_cast<std::uint64_t>(at);
+}
+
 SensorCsv::~SensorCsv() {
   if (file_ != nullptr) std::fclose(file_);
 }
@@ -49,16 +70,49 @@ void SensorCsv::flush() {
     throw std::runtime_error(fmt::format("cannot write {}: {}", path_.string(), std::strerror(errno)));
 }
 
+namespace {
+
+const std::vector<std::string>& solver_columns() {
+  static const std::vector<std::string> names{"step",       "ppe_iterations",     "ppe_residual",
+                                              "unknowns",   "surface_particles",  "list_builds",
+                                              "collisions", "gradient_fallbacks", "step_seconds"};
+  return names;
+}
+
+}  // namespace
+
 template <int Dim>
 RunFolderWriter<Dim>::RunFolderWriter(std::filesystem::path folder, bool snapshots,
-                                      const std::vector<std::string>& sensor_names)
+                                      const std::vector<std::string>& sensor_names,
+                                      CheckpointIdentity identity, const OutputMarks* resume)
     : folder_(std::move(folder)),
       snapshots_(snapshots),
-      pvd_(folder_ / "particles.pvd"),
-      csv_(folder_ / "sensors.csv", sensor_names),
-      solver_(folder_ / "solver.csv",
-              {"step", "ppe_iterations", "ppe_residual", "unknowns", "surface_particles", "list_builds",
-               "collisions", "gradient_fallbacks", "step_seconds"}) {}
+      identity_(std::move(identity)),
+      sensor_names_(sensor_names),
+      resume_(resume),
+      pvd_(folder_ / "particles.pvd") {}
+
+template <int Dim>
+void RunFolderWriter<Dim>::on_start(Index) {
+  if (resume_ == nullptr) {
+    csv_.emplace(folder_ / "sensors.csv", sensor_names_);
+    solver_.emplace(folder_ / "solver.csv", solver_columns());
+    return;
+  }
+  // a resumed run: the CSV files cut back to where they stood at the checkpoint, and the snapshots written
+  // after it (the last state of an interrupted run) removed
+  csv_.emplace(folder_ / "sensors.csv", resume_->sensors_bytes);
+  solver_.emplace(folder_ / "solver.csv", resume_->solver_bytes);
+  std::vector<std::string> kept;
+  for (const auto& entry : resume_->snapshots) kept.push_back(entry.second);
+  for (const auto& entry : std::filesystem::directory_iterator(folder_)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with("particles_") && name.ends_with(".vtu") &&
+        std::find(kept.begin(), kept.end(), name) == kept.end())
+      std::filesystem::remove(entry.path());
+  }
+  if (snapshots_) pvd_.reset(resume_->snapshots);
+}
 
 template <int Dim>
 void RunFolderWriter<Dim>::on_snapshot(Index number, Real t, const ParticleSet<Dim>& p) {
@@ -70,7 +124,7 @@ void RunFolderWriter<Dim>::on_snapshot(Index number, Real t, const ParticleSet<D
 
 template <int Dim>
 void RunFolderWriter<Dim>::on_sample(Real t, std::span<const Real> values) {
-  csv_.append(t, values);
+  csv_->append(t, values);
 }
 
 template <int Dim>
@@ -84,13 +138,27 @@ void RunFolderWriter<Dim>::on_step(Index step, Real t, const StepReport& r) {
                            static_cast<double>(r.collisions),
                            static_cast<double>(r.gradient_fallbacks),
                            r.wall_seconds};
-  solver_.append(t, values);
+  solver_->append(t, values);
 }
 
 template <int Dim>
-void RunFolderWriter<Dim>::on_finish(const RunResult&, const ParticleSet<Dim>&) {
-  csv_.flush();
-  solver_.flush();
+void RunFolderWriter<Dim>::on_checkpoint(Index step, Real t, const std::string& state) {
+  Checkpoint c;
+  c.identity = identity_;
+  c.step = step;
+  c.time = t;
+  c.outputs.sensors_bytes = csv_->flushed_size();
+  c.outputs.solver_bytes = solver_->flushed_size();
+  c.outputs.snapshots = pvd_.entries();
+  c.state = state;
+  write_checkpoint(folder_, c);
+}
+
+template <int Dim>
+void RunFolderWriter<Dim>::on_finish(const RunResult& result, const ParticleSet<Dim>&) {
+  if (csv_) csv_->flush();
+  if (solver_) solver_->flush();
+  if (result.status == "completed") remove_checkpoints(folder_);
 }
 
 namespace {
@@ -191,6 +259,8 @@ void write_summary(const std::filesystem::path& path, const RunSummary& s) {
       {"steps", r.steps},
       {"simulated_time", r.end_time},
       {"snapshots", r.snapshots},
+      {"checkpoints", r.checkpoints},
+      {"resumed_at_step", r.resumed_at},
       {"wall_seconds", r.wall_seconds},
       {"process_seconds", s.process_seconds},
       {"peak_memory_bytes", static_cast<int64_t>(s.peak_memory_bytes)},
@@ -258,7 +328,8 @@ void clear_run_folder(const std::filesystem::path& folder) {
     const std::string name = entry.path().filename().string();
     const bool ours = (name.starts_with("particles_") && name.ends_with(".vtu")) || name == "particles.pvd" ||
                       name == "sensors.csv" || name == "solver.csv" || name == "summary.json" ||
-                      name == "case.toml" || name.ends_with(".png") || name.starts_with("motion_wall");
+                      name == "case.toml" || name.ends_with(".png") || name.starts_with("motion_wall") ||
+                      is_checkpoint_file(name);
     if (ours && entry.is_regular_file()) std::filesystem::remove(entry.path());
   }
 }

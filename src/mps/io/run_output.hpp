@@ -4,10 +4,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "mps/io/case.hpp"
+#include "mps/io/checkpoint_file.hpp"
 #include "mps/io/vtu_writer.hpp"
 #include "mps/time/run_loop.hpp"
 
@@ -18,12 +20,17 @@ namespace mps {
 class SensorCsv {
  public:
   SensorCsv(const std::filesystem::path& path, const std::vector<std::string>& names);
+  /// Goes on appending to an existing file, cut back to its first `keep_bytes` (where a checkpoint left it);
+  /// throws std::runtime_error when the file is shorter than that.
+  SensorCsv(const std::filesystem::path& path, std::uint64_t keep_bytes);
   ~SensorCsv();
   SensorCsv(const SensorCsv&) = delete;
   SensorCsv& operator=(const SensorCsv&) = delete;
   void append(double t, std::span<const double> values);
   /// Throws std::runtime_error (with the system's reason: a full disk) when a write has failed.
   void flush();
+  /// Flushes, and returns the file's length [bytes].
+  std::uint64_t flushed_size();
 
  private:
   std::filesystem::path path_;
@@ -34,21 +41,30 @@ class SensorCsv {
 /// Observer that writes the particle snapshots, the sensor samples and the per-step solver log (solver.csv:
 /// step, t, PPE iterations, final relative residual, unknowns, free-surface particles, neighbour-list builds,
 /// collisions, gradient fallbacks) of a run into its folder.
+///
+/// It also writes the run's checkpoints (checkpoint_file.hpp), with where its outputs stood, and removes
+/// them when the run completes. Given the marks of a checkpoint, it goes on with the outputs of a resumed
+/// run: sensors.csv and solver.csv cut back to where they stood, the snapshots written after it removed.
 template <int Dim>
 class RunFolderWriter : public RunObserver<Dim> {
  public:
-  RunFolderWriter(std::filesystem::path folder, bool snapshots, const std::vector<std::string>& sensor_names);
+  RunFolderWriter(std::filesystem::path folder, bool snapshots, const std::vector<std::string>& sensor_names,
+                  CheckpointIdentity identity = {}, const OutputMarks* resume = nullptr);
+  void on_start(Index first_step) override;
   void on_snapshot(Index number, Real t, const ParticleSet<Dim>& p) override;
   void on_sample(Real t, std::span<const Real> values) override;
   void on_step(Index step, Real t, const StepReport& report) override;
+  void on_checkpoint(Index step, Real t, const std::string& state) override;
   void on_finish(const RunResult& result, const ParticleSet<Dim>& p) override;
 
  private:
   std::filesystem::path folder_;
   bool snapshots_;
+  CheckpointIdentity identity_;
+  std::vector<std::string> sensor_names_;
+  const OutputMarks* resume_;
   PvdCollection pvd_;
-  SensorCsv csv_;
-  SensorCsv solver_;
+  std::optional<SensorCsv> csv_, solver_;  ///< opened by on_start
 };
 
 /// What summary.json records about a run.

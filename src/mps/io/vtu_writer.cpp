@@ -87,6 +87,15 @@ void write_vtu(const std::filesystem::path& path, const ParticleSet<Dim>& p) {
 
 void PvdCollection::add(double time, const std::string& file_name) {
   entries_.emplace_back(time, file_name);
+  write();
+}
+
+void PvdCollection::reset(std::vector<std::pair<double, std::string>> entries) {
+  entries_ = std::move(entries);
+  write();
+}
+
+void PvdCollection::write() const {
   std::string xml = R"(<?xml version="1.0"?>)"
                     "\n"
                     R"(<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">)"

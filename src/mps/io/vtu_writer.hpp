@@ -3,6 +3,7 @@
 /// series.
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mps/core/particle_set.hpp"
@@ -21,8 +22,12 @@ class PvdCollection {
  public:
   explicit PvdCollection(std::filesystem::path path) : path_(std::move(path)) {}
   void add(double time, const std::string& file_name);
+  /// Starts again from these entries (a resumed run: those of its checkpoint).
+  void reset(std::vector<std::pair<double, std::string>> entries);
+  const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
 
  private:
+  void write() const;
   std::filesystem::path path_;
   std::vector<std::pair<double, std::string>> entries_;
 };

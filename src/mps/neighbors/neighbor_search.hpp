@@ -9,6 +9,7 @@
 
 #include "mps/core/parallel.hpp"
 #include "mps/core/particle_set.hpp"
+#include "mps/core/state_archive.hpp"
 #include "mps/neighbors/build_neighbor_lists.hpp"
 #include "mps/neighbors/cell_list.hpp"
 #include "mps/neighbors/neighbor_list.hpp"
@@ -50,11 +51,7 @@ class NeighborSearch {
     const Index n = p.n_active();
     if (!force && n == static_cast<Index>(reference_.size()) && !moved_beyond_skin(p)) return false;
     std::span<const Vec<Dim>> x(p.position.data(), static_cast<std::size_t>(n));
-    // cells of a third of the largest radius in 2D: the 7 x 7 cells around a particle hold 40% fewer
-    // candidates than 3 x 3 cells of the full radius, and the sweeps ran 2.8 times faster
-    // (docs/performance.md); a half in 3D, where more and smaller cells cost more per query (not yet
-    // measured)
-    cells_.build(x, list_.radius.back() / (Dim == 2 ? 3 : 2));
+    cells_.build(x, cell_size());
     if (allow_reorder) {
       p.permute_active(cells_.sorted());
       cells_.renumber_in_sorted_order();
@@ -68,6 +65,31 @@ class NeighborSearch {
     return true;
   }
 
+  /// Writes what the lists were built from: the positions of the last build and the build count
+  /// (checkpoints).
+  void save_state(StateWriter& w) const {
+    w.section("neighbours");
+    w.put_vector(reference_);
+    w.put<Index>(n_builds_);
+  }
+
+  /// Reads what save_state wrote and builds the lists again from those positions, for the particles `p`
+  /// in the order they have now (as loaded from the same checkpoint). The lists are the same as those of the
+  /// run that wrote it: each row holds the neighbours within each radius in increasing index order, whatever
+  /// the order the cells are visited in, and the cells are those of the same positions.
+  void load_state(StateReader& r, const ParticleSet<Dim>& p) {
+    r.section("neighbours");
+    r.get_vector(reference_);
+    r.get(n_builds_);
+    if (static_cast<Index>(reference_.size()) != p.n_active())
+      throw StateError("the checkpoint's neighbour lists are not those of its particles");
+    std::span<const Vec<Dim>> x(reference_.data(), reference_.size());
+    cells_.build(x, cell_size());
+    const auto* kind = p.kind.data();
+    build_neighbor_lists<Dim>(
+        cells_, x, [kind](Index i) { return kind[i] != ParticleKind::dummy; }, list_, true);
+  }
+
   /// The cell list of the last build (cells of the largest search radius).
   const CellList<Dim>& cells() const { return cells_; }
   /// How many times the lists were built.
@@ -76,6 +98,12 @@ class NeighborSearch {
   Real drift_allowance() const { return settings_.skin / 2; }
 
  private:
+  /// Cells of a third of the largest radius in 2D: the 7 x 7 cells around a particle hold 40% fewer
+  /// candidates than 3 x 3 cells of the full radius, and the sweeps ran 2.8 times faster
+  /// (docs/performance.md); a half in 3D, where more and smaller cells cost more per query (not yet
+  /// measured).
+  Real cell_size() const { return list_.radius.back() / (Dim == 2 ? 3 : 2); }
+
   bool moved_beyond_skin(const ParticleSet<Dim>& p) const {
     const Real limit2 = settings_.skin * settings_.skin / 4;
     const Real worst = parallel_max<Real>(

@@ -195,21 +195,13 @@ bool ConjugateGradient::setup_coarse(const CsrMatrix& a, const CoarseSpace& coar
   coarse_matrix_ = std::move(e);
   // the symbolic analysis (in the aggregates' own order: no fill-reducing reordering) is kept while the
   // coarse pattern does not change
-  if (!same_pattern || !coarse_analysed_) {
-    coarse_factor_.analyzePattern(coarse_matrix_);
-    coarse_analysed_ = true;
-  }
-  coarse_factor_.factorize(coarse_matrix_);
-  rc_.resize(m);
-  ec_.resize(m);
-  const bool factorised = coarse_factor_.info() == Eigen::Success;
-  if (!factorised) {
+  if (!factorise_coarse(!same_pattern || !coarse_analysed_)) {
     coarse_signature_ = 0;  // never reuse a failed factorisation
     return false;
   }
+  const auto& l = coarse_factor_.matrixL().nestedExpression();
   // the two halves of the numbering are solved apart where the factor keeps them apart and is large enough
   // to pay for the two extra barriers and the imbalance of the halves (see kTwoThreadCoarseEntries)
-  const auto& l = coarse_factor_.matrixL().nestedExpression();
   const Index first = coarse.parts[0], second = coarse.parts[1];
   bool apart = first > 0 && second > 0 && first + second + coarse.parts[2] == m &&
                l.nonZeros() >= kTwoThreadCoarseEntries;
@@ -220,6 +212,57 @@ bool ConjugateGradient::setup_coarse(const CsrMatrix& a, const CoarseSpace& coar
       apart ? std::array<Index, 3>{first, second, m - first - second} : std::array<Index, 3>{m, 0, 0};
   separator_sum_.assign(2 * static_cast<std::size_t>(coarse_parts_[2]), 0);
   return true;
+}
+
+bool ConjugateGradient::factorise_coarse(bool analyse) {
+  if (analyse) {
+    coarse_factor_.analyzePattern(coarse_matrix_);
+    coarse_analysed_ = true;
+  }
+  coarse_factor_.factorize(coarse_matrix_);
+  rc_.resize(coarse_matrix_.rows());
+  ec_.resize(coarse_matrix_.rows());
+  return coarse_factor_.info() == Eigen::Success;
+}
+
+void ConjugateGradient::save_state(StateWriter& w) const {
+  w.section("conjugate gradient");
+  w.put(coarse_analysed_);
+  w.put(coarse_signature_);
+  w.put(coarse_age_);
+  w.put(coarse_parts_);
+  if (!coarse_analysed_) return;
+  const auto& e = coarse_matrix_;
+  w.put<Index>(static_cast<Index>(e.rows()));
+  w.put_vector(std::vector<int>(e.outerIndexPtr(), e.outerIndexPtr() + e.rows() + 1));
+  w.put_vector(std::vector<int>(e.innerIndexPtr(), e.innerIndexPtr() + e.nonZeros()));
+  w.put_vector(std::vector<Real>(e.valuePtr(), e.valuePtr() + e.nonZeros()));
+}
+
+void ConjugateGradient::load_state(StateReader& r) {
+  r.section("conjugate gradient");
+  r.get(coarse_analysed_);
+  r.get(coarse_signature_);
+  r.get(coarse_age_);
+  r.get(coarse_parts_);
+  if (!coarse_analysed_) return;
+  const auto m = r.get<Index>();
+  std::vector<int> outer, inner;
+  std::vector<Real> value;
+  r.get_vector(outer);
+  r.get_vector(inner);
+  r.get_vector(value);
+  if (m < 0 || outer.size() != static_cast<std::size_t>(m) + 1 || inner.size() != value.size() ||
+      outer.back() != static_cast<int>(inner.size()))
+    throw StateError("the checkpoint's coarse matrix is damaged");
+  coarse_matrix_.resize(m, m);
+  coarse_matrix_.resizeNonZeros(static_cast<Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), coarse_matrix_.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), coarse_matrix_.innerIndexPtr());
+  std::copy(value.begin(), value.end(), coarse_matrix_.valuePtr());
+  // the factor the solves go on with; a failed one (signature 0) is never reused, but its analysis is
+  factorise_coarse(true);
+  separator_sum_.assign(2 * static_cast<std::size_t>(coarse_parts_[2]), 0);
 }
 
 namespace {

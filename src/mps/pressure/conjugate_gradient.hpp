@@ -32,6 +32,11 @@ class ConjugateGradient final : public LinearSolver {
   /// E^-1 Z^T r, the coarse correction of the preconditioner for the matrix `a` and the aggregates `coarse`,
   /// computed as in a solve (for tests); empty when there is no coarse level.
   Eigen::VectorXd coarse_correction(const CsrMatrix& a, const CoarseSpace& coarse, const Eigen::VectorXd& r);
+  /// The coarse factorisation kept for the next solves: E, the aggregates it was computed for, the solves it
+  /// has served and how its solves are split; load_state factorises E again (the same bits: the
+  /// factorisation is sequential).
+  void save_state(StateWriter& w) const override;
+  void load_state(StateReader& r) override;
   std::string_view name() const override {
     return to_string(two_level_ ? SolverMethod::cg_two_level : SolverMethod::cg_jacobi);
   }
@@ -39,6 +44,8 @@ class ConjugateGradient final : public LinearSolver {
  private:
   /// E = Z^T A Z and its factorisation; false when there is no usable coarse space.
   bool setup_coarse(const CsrMatrix& a, const CoarseSpace& coarse);
+  /// Factorises coarse_matrix_ (analysing its pattern first when `analyse`); false when it fails.
+  bool factorise_coarse(bool analyse);
   /// rc = Z^T r (over the aggregates' rows, in row order), ec = E^-1 rc; returns rc . ec. Call it from
   /// every thread of a parallel region, after reset_in_region(barrier_): it runs on two threads (see
   /// coarse_ordering.hpp).

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "mps/core/state_archive.hpp"
 #include "mps/pressure/csr_matrix.hpp"
 
 namespace mps {
@@ -62,6 +63,10 @@ class LinearSolver {
   virtual SolveStats solve(const CsrMatrix& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                            const CoarseSpace& coarse = {}) = 0;
   virtual std::string_view name() const = 0;
+  /// What the next solve takes from the earlier ones (a kept coarse factorisation), for checkpoints; nothing
+  /// for a solver that keeps nothing.
+  virtual void save_state(StateWriter& /*w*/) const {}
+  virtual void load_state(StateReader& /*r*/) {}
 };
 
 /// The solver named by `settings.method`.

@@ -9,6 +9,7 @@
 
 #include "mps/core/error.hpp"
 #include "mps/core/parallel.hpp"
+#include "mps/core/state_archive.hpp"
 #include "mps/core/thread_governor.hpp"
 
 namespace mps {
@@ -35,11 +36,47 @@ bool outside(const DomainSettings<Dim>& d, const Vec<Dim>& x) {
   return !((x.array() >= d.lower.array()).all() && (x.array() <= d.upper.array()).all());
 }
 
+/// What the loop sums and counts from step to step, besides the result (stored as its bytes in checkpoints).
+struct LoopTotals {
+  Index samples = 0;
+  Real last_snapshot = -1;
+  Index regular_snapshots = 1;  // those on the output interval (the extra output_times are not counted)
+  std::size_t next_extra = 0;   // the next of the extra output times
+  Index timed_checkpoints = 1;  // the next multiple of the checkpoint interval
+  long long iterations = 0;
+  double unknowns = 0, surface = 0, fallbacks = 0, coarse_aggregates = 0;
+  bool settled_reported = false;
+};
+
+/// The result's counts so far (the checks are the monitor's, the thread shares this session's).
+void save_result(StateWriter& w, const RunResult& r) {
+  w.section("result");
+  w.put(r.steps), w.put(r.end_time), w.put(r.wall_seconds), w.put(r.stages.all_seconds());
+  w.put(r.particles), w.put(r.particles_lost), w.put(r.snapshots);
+  w.put(r.max_iterations), w.put(r.max_relative_residual);
+  w.put(r.coarse_solves), w.put(r.coarse_factorisations), w.put(r.max_coarse_factor_entries);
+  w.put(r.split_coarse_solves), w.put(r.list_builds), w.put(r.collisions), w.put(r.max_gradient_fallbacks);
+  w.put(r.thread_trials), w.put(r.thread_switches), w.put(r.steps_on_one_thread), w.put(r.chose_one_thread);
+}
+
+void load_result(StateReader& rd, RunResult& r) {
+  rd.section("result");
+  rd.get(r.steps), rd.get(r.end_time), rd.get(r.wall_seconds), rd.get(r.stages.all_seconds());
+  rd.get(r.particles), rd.get(r.particles_lost), rd.get(r.snapshots);
+  rd.get(r.max_iterations), rd.get(r.max_relative_residual);
+  rd.get(r.coarse_solves), rd.get(r.coarse_factorisations), rd.get(r.max_coarse_factor_entries);
+  rd.get(r.split_coarse_solves), rd.get(r.list_builds), rd.get(r.collisions),
+      rd.get(r.max_gradient_fallbacks);
+  rd.get(r.thread_trials), rd.get(r.thread_switches), rd.get(r.steps_on_one_thread),
+      rd.get(r.chose_one_thread);
+}
+
 }  // namespace
 
 template <int Dim>
 RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& particles,
-                         RunObserver<Dim>& observer, const std::atomic<bool>* stop) {
+                         RunObserver<Dim>& observer, const std::atomic<bool>* stop,
+                         const std::string* resume) {
   RunResult result;
   result.particles = particles.size();
   // the loops' shares carry over from run to run; what they came to is reported per run (load_balance.hpp)
@@ -76,42 +113,79 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
       static_cast<Index>(std::floor(settings.domain.max_lost_fraction * fluid_at_start));
 
   std::vector<Real> values(settings.sensors.size());
-  Index samples = 0;
-  auto sample = [&](Real t) {
-    for (std::size_t k = 0; k < values.size(); ++k)
-      values[k] = measure(settings.sensors[k], particles, l0, t, step.body_states());
-    observer.on_sample(t, values);
-    ++samples;
-  };
-  Real last_snapshot = -1;
-  auto snapshot = [&](Real t) {
-    observer.on_snapshot(result.snapshots++, t, particles);
-    last_snapshot = t;
-  };
-  // an event at t is due when t has reached the next multiple of the interval (to half a step)
-  auto due = [dt](Real t, Real interval, Index done) {
-    return interval <= 0 || t >= done * interval - 0.5 * dt;
-  };
-
-  Index regular_snapshots = 1;  // those on the output interval (the extra output_times are not counted)
-  std::size_t next_extra = 0;
-  while (next_extra < settings.time.output_times.size() && settings.time.output_times[next_extra] < 0.5 * dt)
-    ++next_extra;
-
-  long long iterations = 0;
-  double unknowns = 0, surface = 0, fallbacks = 0, coarse_aggregates = 0;
-  bool settled_reported = settings.settling.method == SettlingMethod::none;
+  LoopTotals totals;
+  totals.settled_reported = settings.settling.method == SettlingMethod::none;
+  while (totals.next_extra < settings.time.output_times.size() &&
+         settings.time.output_times[totals.next_extra] < 0.5 * dt)
+    ++totals.next_extra;
   Index s = 0;
   Real t = 0;
+  if (resume != nullptr) {  // the state of the checkpoint over the case's start
+    StateReader r(*resume);
+    r.section("run");
+    r.get(s), r.get(totals);
+    load_result(r, result);
+    particles.load_state(r);
+    step.load_state(r, particles);
+    monitor.load_state(r);
+    if (!r.done()) throw StateError("the checkpoint is damaged or of another version (bytes left over)");
+    if (s < 0 || s > total_steps)
+      throw StateError(
+          fmt::format("the checkpoint is at step {}, beyond the {} steps of the case", s, total_steps));
+    t = s * dt;
+    result.resumed_at = s;
+  }
+  const Index first_step = s;
+  const double wall_before = result.wall_seconds;  // of the sessions before this one
+
+  auto sample = [&](Real at) {
+    for (std::size_t k = 0; k < values.size(); ++k)
+      values[k] = measure(settings.sensors[k], particles, l0, at, step.body_states());
+    observer.on_sample(at, values);
+    ++totals.samples;
+  };
+  auto snapshot = [&](Real at) {
+    observer.on_snapshot(result.snapshots++, at, particles);
+    totals.last_snapshot = at;
+  };
+  // an event at t is due when t has reached the next multiple of the interval (to half a step)
+  auto due = [dt](Real at, Real interval, Index done) {
+    return interval <= 0 || at >= done * interval - 0.5 * dt;
+  };
   const auto wall_start = StageTimer::Clock::now();
+  auto last_checkpoint = wall_start;
+  Index checkpoint_step = resume != nullptr ? s : -1;  // the step of the last checkpoint written or read
+  // the state after step `at` (every sum and count of the loop with it), to the observer
+  auto checkpoint = [&](Index at) {
+    const auto now = StageTimer::Clock::now();
+    result.wall_seconds = wall_before + std::chrono::duration<double>(now - wall_start).count();
+    StateWriter w;
+    w.section("run");
+    w.put(at), w.put(totals);
+    save_result(w, result);
+    particles.save_state(w);
+    step.save_state(w);
+    monitor.save_state(w);
+    observer.on_checkpoint(at, at * dt, w.bytes());
+    ++result.checkpoints;
+    checkpoint_step = at;
+    last_checkpoint = StageTimer::Clock::now();
+  };
+  const Real checkpoint_interval = settings.time.checkpoint_interval;
+  const double checkpoint_wall_interval = settings.time.checkpoint_wall_interval;
+
   try {
-    snapshot(0);
-    sample(0);
-    for (s = 1; s <= total_steps; ++s) {
+    observer.on_start(first_step);
+    if (resume == nullptr) {
+      snapshot(0);
+      sample(0);
+    }
+    for (s = first_step + 1; s <= total_steps; ++s) {
       if (stop != nullptr && stop->load()) {
         result.status = "interrupted";
         result.reason = fmt::format("interrupted at step {} (t = {:.6g} s)", s - 1, t);
         --s;
+        if (checkpoint_step != s) checkpoint(s);
         break;
       }
       const Real t_begin = (s - 1) * dt;
@@ -156,42 +230,51 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
               "{} fluid particles left the domain, more than {:.3g}% of the fluid; {}", result.particles_lost,
               100 * settings.domain.max_lost_fraction, monitor.first_loss()));
       }
-      if (!settled_reported && t >= settings.settling.duration) {
+      if (!totals.settled_reported && t >= settings.settling.duration) {
         observer.on_event(fmt::format("settling finished at t = {:.6g} s", t));
-        settled_reported = true;
+        totals.settled_reported = true;
       }
 
       observer.on_step(s, t, report);
-      iterations += report.solve.iterations;
+      totals.iterations += report.solve.iterations;
       result.max_iterations = std::max(result.max_iterations, report.solve.iterations);
       result.max_relative_residual = std::max(result.max_relative_residual, report.solve.relative_residual);
-      unknowns += report.unknowns;
+      totals.unknowns += report.unknowns;
       if (report.solve.coarse_aggregates > 0) {
         ++result.coarse_solves;
-        coarse_aggregates += report.solve.coarse_aggregates;
+        totals.coarse_aggregates += report.solve.coarse_aggregates;
         result.coarse_factorisations += report.solve.coarse_factorised;
         result.max_coarse_factor_entries =
             std::max(result.max_coarse_factor_entries, report.solve.coarse_factor_entries);
         result.split_coarse_solves += report.solve.coarse_split;
       }
-      surface += report.surface_particles;
+      totals.surface += report.surface_particles;
       result.list_builds += report.list_builds;
       result.collisions += report.collisions;
-      fallbacks += report.gradient_fallbacks;
+      totals.fallbacks += report.gradient_fallbacks;
       result.max_gradient_fallbacks = std::max(result.max_gradient_fallbacks, report.gradient_fallbacks);
 
-      if (due(t, settings.time.sensor_interval, samples)) sample(t);
+      if (due(t, settings.time.sensor_interval, totals.samples)) sample(t);
       // on the output interval, and at each of the extra output times
-      const bool regular =
-          settings.time.output_interval > 0 && due(t, settings.time.output_interval, regular_snapshots);
+      const bool regular = settings.time.output_interval > 0 &&
+                           due(t, settings.time.output_interval, totals.regular_snapshots);
       bool extra = false;
-      for (; next_extra < settings.time.output_times.size() &&
-             t >= settings.time.output_times[next_extra] - 0.5 * dt;
-           ++next_extra)
+      for (; totals.next_extra < settings.time.output_times.size() &&
+             t >= settings.time.output_times[totals.next_extra] - 0.5 * dt;
+           ++totals.next_extra)
         extra = true;
-      regular_snapshots += regular;
+      totals.regular_snapshots += regular;
       if (regular || extra) snapshot(t);
+      // a checkpoint on the simulated interval or the wall-clock one (not at the end: the run is complete)
+      const bool on_time = checkpoint_interval > 0 && due(t, checkpoint_interval, totals.timed_checkpoints);
+      totals.timed_checkpoints += on_time;
+      const bool on_wall =
+          checkpoint_wall_interval > 0 &&
+          std::chrono::duration<double>(StageTimer::Clock::now() - last_checkpoint).count() >=
+              checkpoint_wall_interval;
+      if ((on_time || on_wall) && s < total_steps) checkpoint(s);
       Progress progress{s,
+                        first_step,
                         total_steps,
                         t,
                         settings.time.end,
@@ -209,23 +292,24 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
     result.steps = s;
     result.end_time = s * dt;
   }
-  result.wall_seconds = std::chrono::duration<double>(StageTimer::Clock::now() - wall_start).count();
+  result.wall_seconds =
+      wall_before + std::chrono::duration<double>(StageTimer::Clock::now() - wall_start).count();
   set_thread_count(threads_at_start);
-  result.thread_trials = governor.trials();
-  result.thread_switches = governor.switches();
-  result.steps_on_one_thread = governor.steps_on_one_thread();
-  result.chose_one_thread = governor.chose_one_thread();
+  result.thread_trials += governor.trials();
+  result.thread_switches += governor.switches();
+  result.steps_on_one_thread += governor.steps_on_one_thread();
+  result.chose_one_thread = result.chose_one_thread || governor.chose_one_thread();
   const Index solved = std::max<Index>(1, result.steps);
-  result.mean_iterations = static_cast<double>(iterations) / solved;
-  result.mean_unknowns = unknowns / solved;
-  result.mean_coarse_aggregates = coarse_aggregates / std::max<Index>(1, result.coarse_solves);
-  result.mean_surface_particles = surface / solved;
-  result.mean_gradient_fallbacks = fallbacks / solved;
+  result.mean_iterations = static_cast<double>(totals.iterations) / solved;
+  result.mean_unknowns = totals.unknowns / solved;
+  result.mean_coarse_aggregates = totals.coarse_aggregates / std::max<Index>(1, result.coarse_solves);
+  result.mean_surface_particles = totals.surface / solved;
+  result.mean_gradient_fallbacks = totals.fallbacks / solved;
   result.thread_shares = balance_report().mean_shares();
   result.checks = monitor.checks();
   // the last state is always in the snapshots (the failing one too, to see what went wrong)
   const bool last_written =
-      result.status == "completed" && std::abs(last_snapshot - result.end_time) < 0.5 * dt;
+      result.status == "completed" && std::abs(totals.last_snapshot - result.end_time) < 0.5 * dt;
   try {
     if (!last_written && result.steps > 0) snapshot(result.end_time);
     observer.on_finish(result, particles);
@@ -240,8 +324,8 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
 }
 
 template RunResult run_simulation<2>(const RunSettings<2>&, ParticleSet<2>&, RunObserver<2>&,
-                                     const std::atomic<bool>*);
+                                     const std::atomic<bool>*, const std::string*);
 template RunResult run_simulation<3>(const RunSettings<3>&, ParticleSet<3>&, RunObserver<3>&,
-                                     const std::atomic<bool>*);
+                                     const std::atomic<bool>*, const std::string*);
 
 }  // namespace mps

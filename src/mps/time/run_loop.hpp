@@ -18,10 +18,11 @@ namespace mps {
 /// Where a run is, for progress reports.
 struct Progress {
   Index step = 0;
+  Index first_step = 0;  ///< the step this session of the run started after (0, or where it resumed)
   Index total_steps = 0;
   Real time = 0;             ///< simulated [s]
   Real end = 0;              ///< [s]
-  double wall_seconds = 0;   ///< since the first step
+  double wall_seconds = 0;   ///< since the first step of this session
   Index ppe_iterations = 0;  ///< of the last solve
   Index particles_lost = 0;
 };
@@ -32,7 +33,9 @@ struct RunResult {
   std::string reason;                ///< why it stopped, when it did not complete
   Index steps = 0;
   Real end_time = 0;        ///< simulated time reached [s]
-  double wall_seconds = 0;  ///< of the time loop
+  double wall_seconds = 0;  ///< of the time loop (of every session of a resumed run)
+  Index checkpoints = 0;    ///< written by this session
+  Index resumed_at = -1;    ///< the step this session resumed after (-1: it started at t = 0)
   StageTimer stages;
   Index particles = 0;  ///< all particles at the start
   Index particles_lost = 0;
@@ -68,6 +71,9 @@ template <int Dim>
 class RunObserver {
  public:
   virtual ~RunObserver() = default;
+  /// The run is about to take its first step after `first_step` (0, or the step it resumes after): the state
+  /// is in place (a checkpoint that cannot be read has been refused before this).
+  virtual void on_start(Index /*first_step*/) {}
   /// A particle snapshot (number counts from 0).
   virtual void on_snapshot(Index /*number*/, Real /*t*/, const ParticleSet<Dim>& /*p*/) {}
   /// One sample of every sensor, in the order of the settings.
@@ -80,19 +86,27 @@ class RunObserver {
   /// Something that may end the run if it goes on (a particle faster than the speed bound, one inside a
   /// wall).
   virtual void on_warning(std::string_view /*message*/) {}
+  /// A checkpoint after step `step` (time t): `state` is everything the run loop needs to go on from there
+  /// (run_simulation's `resume`); the observer adds its own and writes it, or throws std::runtime_error.
+  virtual void on_checkpoint(Index /*step*/, Real /*t*/, const std::string& /*state*/) {}
   /// The run has ended; `p` is the last state (the failing one when it failed).
   virtual void on_finish(const RunResult& /*result*/, const ParticleSet<Dim>& /*p*/) {}
 };
 
 /// Runs the simulation from t = 0 to settings.time.end; never throws for a failing simulation: the reason is
-/// in the result. `stop` (may be null) is polled every step to end the run early and cleanly.
+/// in the result. `stop` (may be null) is polled every step to end the run early and cleanly, after a
+/// checkpoint. Checkpoints go to the observer on the intervals of settings.time. With `resume` (the state of
+/// a checkpoint of the same case; `particles` as the case built them), the run goes on from that step and
+/// does from there exactly what the run that wrote it did; it throws StateError (before any step) when the
+/// state is not one of this case.
 template <int Dim>
 RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& particles,
-                         RunObserver<Dim>& observer, const std::atomic<bool>* stop = nullptr);
+                         RunObserver<Dim>& observer, const std::atomic<bool>* stop = nullptr,
+                         const std::string* resume = nullptr);
 
 extern template RunResult run_simulation<2>(const RunSettings<2>&, ParticleSet<2>&, RunObserver<2>&,
-                                            const std::atomic<bool>*);
+                                            const std::atomic<bool>*, const std::string*);
 extern template RunResult run_simulation<3>(const RunSettings<3>&, ParticleSet<3>&, RunObserver<3>&,
-                                            const std::atomic<bool>*);
+                                            const std::atomic<bool>*, const std::string*);
 
 }  // namespace mps

@@ -196,6 +196,46 @@ Index RunMonitor<Dim>::before_loss(Index step, Real t, const ParticleSet<Dim>& p
   return count;
 }
 
+namespace {
+
+void save_event(StateWriter& w, const ParticleEvent& e) {
+  w.put(e.step), w.put(e.time), w.put(e.particle), w.put(e.position), w.put(e.speed);
+  w.put_string(e.where);
+}
+
+void load_event(StateReader& r, ParticleEvent& e) {
+  r.get(e.step), r.get(e.time), r.get(e.particle), r.get(e.position), r.get(e.speed);
+  e.where = r.get_string();
+}
+
+}  // namespace
+
+template <int Dim>
+void RunMonitor<Dim>::save_state(StateWriter& w) const {
+  w.section("checks");
+  w.put_vector(last_position_);
+  w.put_vector(entered_wall_);
+  w.put(time_), w.put(last_time_);
+  const RunChecks& c = checks_;
+  w.put(c.wall_entries), w.put(c.lost_through_walls), w.put(c.lost_past_walls);
+  for (const ParticleEvent* e : {&c.fastest, &c.over_bound, &c.first_wall_entry, &c.first_lost})
+    save_event(w, *e);
+}
+
+template <int Dim>
+void RunMonitor<Dim>::load_state(StateReader& r) {
+  r.section("checks");
+  const std::size_t n = last_position_.size();
+  r.get_vector(last_position_);
+  r.get_vector(entered_wall_);
+  if (last_position_.size() != n || entered_wall_.size() != n)
+    throw StateError("the checkpoint holds another number of particles than the case builds");
+  r.get(time_), r.get(last_time_);
+  RunChecks& c = checks_;
+  r.get(c.wall_entries), r.get(c.lost_through_walls), r.get(c.lost_past_walls);
+  for (ParticleEvent* e : {&c.fastest, &c.over_bound, &c.first_wall_entry, &c.first_lost}) load_event(r, *e);
+}
+
 template <int Dim>
 std::string RunMonitor<Dim>::first_loss() const {
   const ParticleEvent& e = checks_.first_lost;

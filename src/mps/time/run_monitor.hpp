@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mps/core/particle_set.hpp"
+#include "mps/core/state_archive.hpp"
 #include "mps/time/run_settings.hpp"
 
 namespace mps {
@@ -58,6 +59,10 @@ class RunMonitor {
   std::string first_loss() const;
 
   const RunChecks& checks() const { return checks_; }
+
+  /// What the checks carry from step to step (checkpoints).
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
 
  private:
   ParticleEvent event(Index step, Real t, const ParticleSet<Dim>& p, Index i) const;

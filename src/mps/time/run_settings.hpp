@@ -17,6 +17,10 @@ struct TimeSettings {
   Real output_interval = 0.05;     ///< between particle snapshots [s]; 0 writes only the first and the last
   Real sensor_interval = 0;        ///< between sensor samples [s]; 0 samples every step
   std::vector<Real> output_times;  ///< extra snapshots at these times [s] (the step nearest each), increasing
+  /// between checkpoints, in simulated time [s]; 0: none on simulated time
+  Real checkpoint_interval = 0;
+  /// between checkpoints, in wall-clock time [s] (whichever interval comes first); 0: none on wall time
+  double checkpoint_wall_interval = 600;
 };
 
 /// How the still fluid is brought to rest at the start of a run (the lattice is not in equilibrium under

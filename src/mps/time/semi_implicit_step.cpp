@@ -53,6 +53,20 @@ void SemiImplicitStep<Dim>::initialize(ParticleSet<Dim>& p) {
 }
 
 template <int Dim>
+void SemiImplicitStep<Dim>::save_state(StateWriter& w) const {
+  search_.save_state(w);
+  solver_->save_state(w);
+  bodies_.save_state(w);
+}
+
+template <int Dim>
+void SemiImplicitStep<Dim>::load_state(StateReader& r, const ParticleSet<Dim>& p) {
+  search_.load_state(r, p);
+  solver_->load_state(r);
+  bodies_.load_state(r);
+}
+
+template <int Dim>
 StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing& forcing,
                                           StageTimer& timer) {
   StepReport report;

@@ -33,6 +33,13 @@ class SemiImplicitStep {
   /// positions.
   void initialize(ParticleSet<Dim>& p);
 
+  /// What the next step reads of the earlier ones, besides the particles: the neighbour lists (the
+  /// positions they were built at), the solver's kept factorisation and the bodies' states (checkpoints).
+  void save_state(StateWriter& w) const;
+  /// Reads what save_state wrote, after initialize() on the case's particles and loading the particles `p`
+  /// of the same checkpoint.
+  void load_state(StateReader& r, const ParticleSet<Dim>& p);
+
   /// Advances the particles by one time step dt.
   StepReport advance(ParticleSet<Dim>& p, const StepForcing& forcing, StageTimer& timer);
 

@@ -156,3 +156,42 @@ TEST(ParticleSet, RetiredParticlesMoveBehindTheActiveOnes) {
 
 }  // namespace
 }  // namespace mps
+
+namespace mps {
+namespace {
+
+/// The lists rebuilt from a checkpoint are those the run had, entry for entry: after a renumbering build
+/// and after a build without renumbering, with the particles moved since (within the skin).
+TEST(NeighborSearch, ListsLoadedFromACheckpointAreTheListsThatWereSaved) {
+  const Real small = 0.021, large = 0.04, skin = 0.004;
+  for (const bool last_build_reordered : {true, false}) {
+    auto p = random_particles<2>(3000, 1.0, 5);
+    NeighborSearch<2> search({small, large}, {skin});
+    search.update(p, true, true);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<Real> u(-0.01, 0.01);
+    for (Index i = 0; i < p.size(); ++i) p.position[i] += Vec<2>(u(rng), u(rng));
+    search.update(p, last_build_reordered, true);
+    for (Index i = 0; i < p.size(); ++i) p.position[i] += Vec<2>(0.1 * u(rng), 0.1 * u(rng));  // no rebuild
+    StateWriter w;
+    search.save_state(w);
+    NeighborSearch<2> loaded({small, large}, {skin});
+    StateReader r(w.bytes());
+    loaded.load_state(r, p);
+    EXPECT_TRUE(r.done());
+    EXPECT_EQ(loaded.n_builds(), search.n_builds());
+    EXPECT_EQ(loaded.cells().axis_order(), search.cells().axis_order());
+    for (const Real radius : {small, large})
+      for (Index i = 0; i < p.size(); ++i) {
+        const auto a = search.list(radius).of(i), b = loaded.list(radius).of(i);
+        ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << i << " " << last_build_reordered;
+      }
+    // and both decide alike when the next rebuild is due
+    p.position[7][0] += skin;
+    EXPECT_TRUE(search.update(p, false));
+    EXPECT_TRUE(loaded.update(p, false));
+  }
+}
+
+}  // namespace
+}  // namespace mps

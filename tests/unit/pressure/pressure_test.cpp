@@ -366,3 +366,42 @@ TEST(FreeSurface, NumberDensityTestMarksTheOuterRow) {
 
 }  // namespace
 }  // namespace mps
+
+namespace mps {
+namespace {
+
+/// A solver loaded from a checkpoint goes on with the coarse factorisation the saved one kept (that of an
+/// earlier matrix), to the same bits; a fresh solver, which factorises the new matrix, does not.
+TEST(LinearSolver, TwoLevelStateFromACheckpointGivesTheSameBitsAsTheSolverThatSavedIt) {
+  Block b(0.15, 40);
+  assign_aggregates<2>(b.p.position, 2.0 * l0, 4.0 * l0, b.sys);
+  SolverSettings settings;
+  ConjugateGradient saved(settings, true);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(b.sys.n_unknowns());
+  ASSERT_TRUE(saved.solve(b.sys.matrix, b.sys.rhs, x, b.sys.coarse()).coarse_factorised);
+  StateWriter w;
+  saved.save_state(w);
+  ConjugateGradient loaded(settings, true);
+  StateReader r(w.bytes());
+  loaded.load_state(r);
+  EXPECT_TRUE(r.done());
+  // the next step's matrix: the same aggregates, other values
+  CsrMatrix next = b.sys.matrix;
+  for (std::size_t k = 0; k < next.value.size(); ++k) next.value[k] *= 1.0 + 0.05 * std::sin(0.7 * k);
+  std::vector<Eigen::VectorXd> solutions;
+  std::vector<SolveStats> stats;
+  ConjugateGradient fresh(settings, true);
+  for (LinearSolver* s : std::initializer_list<LinearSolver*>{&saved, &loaded, &fresh}) {
+    solutions.push_back(Eigen::VectorXd::Zero(next.n));
+    stats.push_back(s->solve(next, b.sys.rhs, solutions.back(), b.sys.coarse()));
+  }
+  EXPECT_FALSE(stats[0].coarse_factorised);  // kept from the first solve
+  EXPECT_FALSE(stats[1].coarse_factorised);
+  EXPECT_EQ(stats[0].iterations, stats[1].iterations);
+  EXPECT_EQ((solutions[0] - solutions[1]).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_TRUE(stats[2].coarse_factorised);
+  EXPECT_GT((solutions[0] - solutions[2]).cwiseAbs().maxCoeff(), 0.0);
+}
+
+}  // namespace
+}  // namespace mps
