@@ -18,18 +18,24 @@ int main(int argc, char** argv) {
   mps::app::StudyOptions study;
   std::string schemes, dts;
 
+  // what every command that runs cases takes: the threads, their split, the output on the terminal
+  const auto running_options = [&options](CLI::App* command) {
+    command->add_option("--threads", options.threads, "number of threads (default: all cores)")
+        ->check(CLI::PositiveNumber);
+    command->add_flag(
+        "--static-split", options.static_split,
+        "give every thread an equal share of each loop (default: shares adapted to the threads' "
+        "measured speeds)");
+    command->add_flag("--quiet", options.quiet, "print nothing but errors");
+  };
+
   auto* run = app.add_subcommand("run", "Run a case; outputs go to the run folder");
   run->add_option("CASE", case_file, "case file (TOML)")
       ->required();  // a missing file: load_case says so, exit 2
   run->add_option("--out", out, "run folder (default: runs/<case name>)");
   run->add_option("--set", options.sets, "override a case key, e.g. --set time.dt=2e-4 (repeatable)")
       ->allow_extra_args(false);
-  run->add_option("--threads", options.threads, "number of threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
-  run->add_flag("--static-split", options.static_split,
-                "give every thread an equal share of each loop (default: shares adapted to the threads' "
-                "measured speeds)");
-  run->add_flag("--quiet", options.quiet, "print nothing but errors");
+  running_options(run);
   run->add_option("--checkpoint-every", options.checkpoint_every,
                   "simulated seconds between checkpoints (output.checkpoint_every; there is also one every "
                   "10 minutes of wall time, and one when the run is stopped by Ctrl-C or SIGTERM)")
@@ -40,12 +46,7 @@ int main(int argc, char** argv) {
       "resume",
       "Continue a stopped run from its last checkpoint; its outputs go on as if it had never stopped");
   resume->add_option("RUN_DIR", run_dir, "the run folder")->required();
-  resume->add_option("--threads", options.threads, "number of threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
-  resume->add_flag("--static-split", options.static_split,
-                   "give every thread an equal share of each loop (default: shares adapted to the threads' "
-                   "measured speeds)");
-  resume->add_flag("--quiet", options.quiet, "print nothing but errors");
+  running_options(resume);
 
   auto* check = app.add_subcommand(
       "check", "Validate a case; print its particle counts, n0, lambda and time-step figures");
@@ -68,12 +69,7 @@ int main(int argc, char** argv) {
                  "start of the statistics window [s] (default: end of the settling phase)");
   st->add_option("--window", study.window,
                  "moving-average window of the oscillation index [s] (default 0.2)");
-  st->add_option("--threads", options.threads, "number of threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
-  st->add_flag("--static-split", options.static_split,
-               "give every thread an equal share of each loop (default: shares adapted to the threads' "
-               "measured speeds)");
-  st->add_flag("--quiet", options.quiet, "print nothing but errors");
+  running_options(st);
 
   CLI11_PARSE(app, argc, argv);
   auto split = [](const std::string& text) {

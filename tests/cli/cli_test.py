@@ -469,13 +469,13 @@ class CommandLine(unittest.TestCase):
                                     stdout=log, stderr=subprocess.STDOUT, text=True)
 
     def wait_for(self, process, condition, what):
-        for _ in range(2000):
+        for _ in range(12000):  # a minute: the sanitized build is ten times slower
             if condition():
                 return
             if process.poll() is not None:
                 self.fail(f"the run ended (status {process.returncode}) before {what}")
             time.sleep(0.005)
-        self.fail(f"no {what} after 10 s")
+        self.fail(f"no {what} after a minute")
 
     def test_a_killed_run_resumes_from_its_checkpoint_to_the_same_bits_on_another_thread_count(self):
         reference = self.reference_run()

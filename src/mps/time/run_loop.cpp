@@ -159,10 +159,16 @@ RunResult run_simulation(const RunSettings<Dim>& settings, ParticleSet<Dim>& par
   auto checkpoint = [&](Index at) {
     const auto now = StageTimer::Clock::now();
     result.wall_seconds = wall_before + std::chrono::duration<double>(now - wall_start).count();
+    RunResult so_far =
+        result;  // with the governor's counts of this session, which the result gets at the end
+    so_far.thread_trials += governor.trials();
+    so_far.thread_switches += governor.switches();
+    so_far.steps_on_one_thread += governor.steps_on_one_thread();
+    so_far.chose_one_thread = so_far.chose_one_thread || governor.chose_one_thread();
     StateWriter w;
     w.section("run");
     w.put(at), w.put(totals);
-    save_result(w, result);
+    save_result(w, so_far);
     particles.save_state(w);
     step.save_state(w);
     monitor.save_state(w);
