@@ -20,6 +20,8 @@ constexpr std::string_view kMagic = "MPS checkpoint\n";
 constexpr std::uint32_t kVersion = 1;
 constexpr const char* kNewest = "checkpoint.mps";
 constexpr const char* kPrevious = "checkpoint.previous.mps";
+constexpr const char* kNext =
+    "checkpoint.next.mps";  ///< a new one, whole on disk before it replaces the newest
 
 std::string hex(std::uint64_t h) {
   return fmt::format("{:016x}", h);
@@ -120,7 +122,7 @@ Checkpoint decode_checkpoint(std::string_view bytes) {
 
 void write_checkpoint(const fs::path& folder, const Checkpoint& c) {
   const fs::path newest = folder / kNewest, previous = folder / kPrevious;
-  const fs::path next = folder / "checkpoint.next.mps";
+  const fs::path next = folder / kNext;
   write_file_atomically(next, encode_checkpoint(c), true);  // whole on disk before anything is replaced
   std::error_code error;
   if (fs::exists(newest)) fs::rename(newest, previous, error);
@@ -132,7 +134,7 @@ FoundCheckpoint read_newest_checkpoint(const fs::path& folder) {
   bool found = false;
   // the newer of the two whole ones (by step): after a cut between the two renames of write_checkpoint,
   // checkpoint.next.mps may be the newest whole one
-  for (const char* name : {kNewest, kPrevious, "checkpoint.next.mps"}) {
+  for (const char* name : {kNewest, kPrevious, kNext}) {
     const fs::path file = folder / name;
     if (!fs::exists(file)) continue;
     std::string bytes;
@@ -163,8 +165,10 @@ FoundCheckpoint read_newest_checkpoint(const fs::path& folder) {
 
 void remove_checkpoints(const fs::path& folder) {
   std::error_code ignored;
-  for (const char* name : {kNewest, kPrevious, "checkpoint.next.mps", "checkpoint.next.mps.tmp"})
+  for (const char* name : {kNewest, kPrevious, kNext}) {
     fs::remove(folder / name, ignored);
+    fs::remove(folder / (std::string(name) + ".tmp"), ignored);
+  }
 }
 
 bool is_checkpoint_file(std::string_view name) {

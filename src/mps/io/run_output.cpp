@@ -72,6 +72,11 @@ void SensorCsv::flush() {
 
 namespace {
 
+/// A particle snapshot of a run folder (particles_NNNNNN.vtu).
+bool is_snapshot_file(std::string_view name) {
+  return name.starts_with("particles_") && name.ends_with(".vtu");
+}
+
 const std::vector<std::string>& solver_columns() {
   static const std::vector<std::string> names{"step",       "ppe_iterations",     "ppe_residual",
                                               "unknowns",   "surface_particles",  "list_builds",
@@ -107,8 +112,7 @@ void RunFolderWriter<Dim>::on_start(Index) {
   for (const auto& entry : resume_->snapshots) kept.push_back(entry.second);
   for (const auto& entry : std::filesystem::directory_iterator(folder_)) {
     const std::string name = entry.path().filename().string();
-    if (name.starts_with("particles_") && name.ends_with(".vtu") &&
-        std::find(kept.begin(), kept.end(), name) == kept.end())
+    if (is_snapshot_file(name) && std::find(kept.begin(), kept.end(), name) == kept.end())
       std::filesystem::remove(entry.path());
   }
   if (snapshots_) pvd_.reset(resume_->snapshots);
@@ -326,10 +330,9 @@ void clear_run_folder(const std::filesystem::path& folder) {
   if (!std::filesystem::exists(folder)) return;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
     const std::string name = entry.path().filename().string();
-    const bool ours = (name.starts_with("particles_") && name.ends_with(".vtu")) || name == "particles.pvd" ||
-                      name == "sensors.csv" || name == "solver.csv" || name == "summary.json" ||
-                      name == "case.toml" || name.ends_with(".png") || name.starts_with("motion_wall") ||
-                      is_checkpoint_file(name);
+    const bool ours = is_snapshot_file(name) || name == "particles.pvd" || name == "sensors.csv" ||
+                      name == "solver.csv" || name == "summary.json" || name == "case.toml" ||
+                      name.ends_with(".png") || name.starts_with("motion_wall") || is_checkpoint_file(name);
     if (ours && entry.is_regular_file()) std::filesystem::remove(entry.path());
   }
 }
