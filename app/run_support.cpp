@@ -223,8 +223,10 @@ void print_case_facts(const Case& c) {
         "(gamma = C_r^2 = {:.3g}), alpha = {:g}\n",
         c.scheme, s.source.c_s, delta_t, courant, courant * courant, s.alpha);
   fmt::print(
-      "            free surface: {}, gradient: {}\n",
+      "            free surface: {}, P = 0 {}, gradient: {}\n",
       s.free_surface.method == FreeSurfaceMethod::npcd ? "NPCD" : "number density",
+      s.free_surface.pressure == SurfacePressure::zero ? "at the surface particles"
+                                                       : "l0 / 2 beyond the surface particles (extrapolated)",
       s.gradient.method == GradientMethod::corrected ? "corrected (Wang et al. 2017)" : "zeroth order");
   fmt::print("time        dt = {:g} s, end = {:g} s, {} steps, snapshots every {:g} s\n", dt, c.run.time.end,
              std::llround(c.run.time.end / dt), c.run.time.output_interval);

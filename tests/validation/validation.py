@@ -40,6 +40,12 @@ def run_case(args, case, sets=()):
         return tomllib.load(f), folder
 
 
+def surface_condition(case):
+    """How a resolved case puts the free surface's P = 0, for plot titles."""
+    where = case.get("free_surface", {}).get("pressure", "zero")
+    return "P = 0 at the surface particles" if where == "zero" else "P = 0 l0/2 beyond the surface particles (extrapolated)"
+
+
 class Checks:
     """Collects named checks with their figures; `finish` prints them and exits non-zero on any failure."""
 

@@ -147,7 +147,8 @@ class RigidBodies {
     for (Index i = 0; i < p.n_active(); ++i) {
       if (!is_body_particle(p, i)) continue;
       const Vec<Dim>& a = area_[p.id[i]];
-      if (a.isZero() || p.free_surface[i]) continue;  // a dry particle has P = 0 and carries nothing
+      if (a.isZero() || p.free_surface[i])
+        continue;  // a surface particle (dry, or at the water line) carries nothing
       const auto b = p.group[i];
       // A_f n_f and A_f d_f n_f n_f^T turned with the body: R a, R B R^T
       const Mat<Dim>& r = rotation[b];

@@ -1,6 +1,9 @@
 #pragma once
 /// Free-surface detection: the number-density test, optionally refined by NPCD (Tsukamoto et al. 2016).
+#include <cmath>
 #include <span>
+
+#include <Eigen/Dense>
 
 #include "mps/core/parallel.hpp"
 #include "mps/core/particle_kind.hpp"
@@ -15,8 +18,16 @@ enum class FreeSurfaceMethod {
                    ///< centroid deviation is small (Tsukamoto et al. 2016)
 };
 
+/// Where the Dirichlet condition P = 0 of the free surface is put.
+enum class SurfacePressure {
+  zero,          ///< at the surface particles' centres: P = 0 there (the paper's, and MPS's usual, condition)
+  extrapolated,  ///< half a spacing beyond them, where the fluid ends: each surface particle gets half a
+                 ///< spacing times its inner neighbours' pressure gradient (extrapolated_surface_pressure)
+};
+
 struct FreeSurfaceSettings {
   FreeSurfaceMethod method = FreeSurfaceMethod::npcd;
+  SurfacePressure pressure = SurfacePressure::zero;
   /// Candidate when n*_i < beta n0 [-].
   Real beta = 0.97;
   /// NPCD: a candidate is taken back as inner when its centroid deviation is below delta l0 [-] ...
@@ -40,6 +51,55 @@ bool is_free_surface(Index i, ParticleKind kind, const Stencil<Dim>& s, std::spa
   if (number_density[i] < fs.npcd_min_density * n0) return true;
   const CentroidDeviation c = centroid_deviation_at(i, s);
   return !(c.neighbors >= fs.npcd_min_neighbors && c.deviation < fs.npcd_delta * l0);
+}
+
+/// Dirichlet pressure of the free-surface particle i when P = 0 is put where the fluid ends, `offset` [m]
+/// beyond the particle's centre (half a spacing: the fluid of a particle reaches l0 / 2 from it), rather than
+/// at its centre: P_i = offset G . e, G the weighted least-squares gradient of `p` over the inner neighbours
+/// (those `inner(j)` accepts within the stencil's radius) and e the unit vector from x_i to their centroid.
+/// It is not clipped at 0: a clip would bias a noisy field's mean upwards (the still tank's wall force came
+/// out +2.6% with it, +1.3% without). For a linear field under a flat surface this is the field's exact value
+/// at the particle: P = rho g h reaches the surface particles instead of falling short by rho g l0 / 2 under
+/// the whole column. The slope comes from the inner particles alone: the step between a surface particle and
+/// the row under it is steeper than the field's (the surface particles' zeroth-order gradient, one-sided,
+/// needs it to hold them), and extrapolating that step would overshoot. A particle without enough inner
+/// neighbours to span the space (a splash) keeps P = 0.
+template <int Dim, class Inner>
+Real extrapolated_surface_pressure(Index i, const Stencil<Dim>& s, std::span<const Real> p, Real offset,
+                                   Inner&& inner) {
+  Vec<Dim> moment = Vec<Dim>::Zero();
+  Real total = 0, weighted = 0;
+  const Vec<Dim> xi = s.x[i];
+  for (Index j : s.neighbors.of(i)) {
+    if (!inner(j)) continue;
+    const Vec<Dim> r = s.x[j] - xi;
+    const Real r2 = r.squaredNorm();
+    if (!s.w.within(r2)) continue;
+    const Real wij = s.w(std::sqrt(r2));
+    moment += wij * r;
+    weighted += wij * p[j];
+    total += wij;
+  }
+  if (!(total > 0)) return 0;
+  const Vec<Dim> c = moment / total;
+  const Real mean = weighted / total;
+  Eigen::Matrix<Real, Dim, Dim> m = Eigen::Matrix<Real, Dim, Dim>::Zero();
+  Vec<Dim> b = Vec<Dim>::Zero();
+  for (Index j : s.neighbors.of(i)) {
+    if (!inner(j)) continue;
+    const Vec<Dim> r = s.x[j] - xi;
+    const Real r2 = r.squaredNorm();
+    if (!s.w.within(r2)) continue;
+    const Real wij = s.w(std::sqrt(r2));
+    const Vec<Dim> q = r - c;
+    m += wij * q * q.transpose();
+    b += wij * q * (p[j] - mean);
+  }
+  // a neighbourhood that does not span the space (all in a line) has no gradient
+  const Real scale = s.w.radius * s.w.radius * total;
+  if (!(m.determinant() > 1e-6 * std::pow(scale, Dim)) || !(c.norm() > 0)) return 0;
+  const Vec<Dim> g = m.ldlt().solve(b);
+  return offset * g.dot(c.normalized());
 }
 
 /// Marks the free surface among the first `n` particles (dummies are never marked); returns how many are

@@ -1,7 +1,7 @@
 #pragma once
 /// Assembly of the pressure Poisson equation <lap P>_i - alpha rho / dt^2 P_i = source_i in its symmetric
-/// positive definite form, one row per particle that carries pressure and is not on the free surface (P = 0
-/// there).
+/// positive definite form, one row per particle that carries pressure and is not on the free surface (P is
+/// given there: 0, or the extrapolated value of free_surface.hpp).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -176,12 +176,13 @@ struct PressureEquation {
 /// Builds the system for the first `n` particles. `source[i]` is the PPE source of particle i;
 /// `has_unknown(i)` says which particles get a row; `carries_pressure(j)` which neighbours enter the
 /// Laplacian (dummies do not). Neighbours without an unknown but with pressure are free-surface particles:
-/// P_j = 0 (Dirichlet).
+/// Dirichlet, P_j = dirichlet[j] (the right-hand side takes their part), or P_j = 0 when `dirichlet` is
+/// empty.
 template <int Dim, class HasUnknown, class CarriesPressure>
 void assemble_pressure_system(Index n, const Stencil<Dim>& lap, const PressureEquation& eq,
                               std::span<const Real> source, std::span<const Real> guess,
                               HasUnknown&& has_unknown, CarriesPressure&& carries_pressure_j,
-                              PressureSystem& sys) {
+                              PressureSystem& sys, std::span<const Real> dirichlet = {}) {
   // rows in particle order (the cell order of the particles keeps the matrix banded): each thread counts the
   // unknowns of its particles, then numbers them from the count of the threads before it
   sys.row_of.resize(n);
@@ -238,7 +239,7 @@ void assemble_pressure_system(Index n, const Stencil<Dim>& lap, const PressureEq
     const Vec<Dim> xi = lap.x[i];
     const Index diagonal_at = a.row_start[r];
     Index at = diagonal_at + 1, band = 0;
-    Real diagonal = eq.compressibility;
+    Real diagonal = eq.compressibility, known = 0;
     for (Index j : lap.neighbors.of(i)) {
       if (!carries_pressure_j(j)) continue;
       const Real r2 = (lap.x[j] - xi).squaredNorm();
@@ -246,6 +247,7 @@ void assemble_pressure_system(Index n, const Stencil<Dim>& lap, const PressureEq
       const Real wij = c * lap.w(std::sqrt(r2));
       diagonal += wij;
       const Index col = sys.row_of[j];
+      if (col < 0 && !dirichlet.empty()) known += wij * dirichlet[j];
       if (col <= r) continue;
       a.column[at] = col;
       a.value[at] = -wij;
@@ -254,7 +256,7 @@ void assemble_pressure_system(Index n, const Stencil<Dim>& lap, const PressureEq
     }
     a.column[diagonal_at] = r;
     a.value[diagonal_at] = diagonal;
-    sys.rhs[r] = -source[i];
+    sys.rhs[r] = known - source[i];
     sys.solution[r] = guess[i];
     return band;
   });

@@ -107,15 +107,17 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
   report.surface_particles = evaluate_density_and_surface(p);
   t = timer.add(Stage::number_density, t);
 
-  // 3. PPE: <lap P> - alpha rho / dt^2 P = source, P = 0 on the free surface
+  // 3. PPE: <lap P> - alpha rho / dt^2 P = source, P given on the free surface (0, or extrapolated to
+  // where the fluid ends from the last step's pressure)
   compute_source(p);
+  surface_dirichlet(p);
   const auto lap = stencil(p, settings_.radii.laplacian);
   const auto* kind = p.kind.data();
   const auto* surface = p.free_surface.data();
   assemble_pressure_system<Dim>(
       p.n_active(), lap, equation_, source_, p.pressure,
       [&](Index i) { return carries_pressure(kind[i]) && !surface[i]; },
-      [&](Index j) { return carries_pressure(kind[j]); }, system_);
+      [&](Index j) { return carries_pressure(kind[j]); }, system_, surface_pressure_);
   if (settings_.solver.method == SolverMethod::cg_two_level)
     assign_aggregates<Dim>(lap.x, settings_.solver.coarse_cell * settings_.spacing,
                            settings_.radii.laplacian * settings_.spacing, system_,
@@ -229,11 +231,34 @@ void SemiImplicitStep<Dim>::compute_source(const ParticleSet<Dim>& p) {
 }
 
 template <int Dim>
+void SemiImplicitStep<Dim>::surface_dirichlet(const ParticleSet<Dim>& p) {
+  if (settings_.free_surface.pressure == SurfacePressure::zero) {
+    surface_pressure_.clear();
+    return;
+  }
+  // the surface half a spacing beyond each surface particle; the gradient of its inner neighbours is that of
+  // the last step's pressure (a lag of one step)
+  const auto s = stencil(p, settings_.radii.gradient);
+  const auto* kind = p.kind.data();
+  const auto* surface = p.free_surface.data();
+  const auto inner = [&](Index j) { return carries_pressure(kind[j]) && !surface[j]; };
+  const Real offset = 0.5 * settings_.spacing;
+  surface_pressure_.resize(p.n_active());
+  parallel_for(p.n_active(), [&](Index i) {
+    surface_pressure_[i] =
+        surface[i] && carries_pressure(kind[i])
+            ? extrapolated_surface_pressure<Dim>(i, s, std::span<const Real>(p.pressure), offset, inner)
+            : 0;
+  });
+}
+
+template <int Dim>
 SolveStats SemiImplicitStep<Dim>::solve_pressure(ParticleSet<Dim>& p) {
   const SolveStats stats = solver_->solve(system_.matrix, system_.rhs, system_.solution, system_.coarse());
+  const bool given = !surface_pressure_.empty();
   parallel_for(p.n_active(), [&](Index i) {
     const Index r = system_.row_of[i];
-    p.pressure[i] = r >= 0 ? system_.solution[r] : 0;
+    p.pressure[i] = r >= 0 ? system_.solution[r] : given ? surface_pressure_[i] : 0;
   });
   return stats;
 }

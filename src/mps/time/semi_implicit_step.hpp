@@ -56,6 +56,7 @@ class SemiImplicitStep {
   Index collide(ParticleSet<Dim>& p);
   Index evaluate_density_and_surface(ParticleSet<Dim>& p);
   void compute_source(const ParticleSet<Dim>& p);
+  void surface_dirichlet(const ParticleSet<Dim>& p);
   SolveStats solve_pressure(ParticleSet<Dim>& p);
   Index correct(ParticleSet<Dim>& p);
   void shift(ParticleSet<Dim>& p);
@@ -73,6 +74,8 @@ class SemiImplicitStep {
   PressureSystem system_;
   std::vector<Real> start_density_;  // n^t of the divergence-free terms
   std::vector<Real> source_;
+  std::vector<Real>
+      surface_pressure_;  // Dirichlet P of the free-surface particles (extrapolated), else empty
   std::vector<Vec<Dim>> scratch_vectors_;
   CollisionScratch<Dim> collision_scratch_;
 };

@@ -73,6 +73,7 @@ TEST(CaseReader, MinimalCaseLoadsWithDefaults) {
   // a case that chooses nothing gets the recommended set-up: P-PND-DF-HG, NPCD, collisions below 0.8 l0
   EXPECT_EQ(c.scheme, "P-PND-DF-HG");
   EXPECT_EQ(c.run.step.free_surface.method, FreeSurfaceMethod::npcd);
+  EXPECT_EQ(c.run.step.free_surface.pressure, SurfacePressure::zero);  // the paper's condition
   EXPECT_TRUE(c.run.step.collision.enabled);
   EXPECT_DOUBLE_EQ(c.run.step.collision.distance, 0.8);
   // the speed bound: 3 sqrt(2 g H) over the water's height H = 0.2 m, and the failure limit ten times it
@@ -83,9 +84,10 @@ TEST(CaseReader, MinimalCaseLoadsWithDefaults) {
   EXPECT_EQ(c.particles.count(ParticleKind::fluid), 400);
   EXPECT_GT(c.particles.count(ParticleKind::wall), 0);
   // the resolved case names every default, so that a run can be repeated from case.toml alone
-  for (const char* key : {"laplacian_radius", "gamma", "c_s", "alpha", "tolerance", "beta", "restitution",
-                          "output_interval", "scheme", "speed_bound", "max_speed"})
+  for (const char* key : {"laplacian_radius", "gamma", "c_s", "alpha", "tolerance", "beta", "pressure",
+                          "restitution", "output_interval", "scheme", "speed_bound", "max_speed"})
     EXPECT_NE(c.resolved_toml.find(key), std::string::npos) << key;
+  EXPECT_NE(c.resolved_toml.find("pressure = 'zero'"), std::string::npos);
   // and it reads back to the same settings
   const Case again = load_case(write_case(c.resolved_toml, "resolved.toml"), {});
   EXPECT_EQ(again.resolved_toml, c.resolved_toml);
@@ -132,6 +134,11 @@ TEST(CaseReader, ImpossibleValuesAreRefused) {
       has_problem(problems_of(minimal + "\n[free_surface]\nbeta = 1.5\n"), "free_surface.beta", "at most 1"));
   EXPECT_TRUE(has_problem(problems_of(minimal + "\n[pressure]\nscheme = \"X-PND\"\n"), "pressure.scheme",
                           "is not one of"));
+  EXPECT_TRUE(has_problem(problems_of(minimal + "\n[free_surface]\npressure = \"ghost\"\n"),
+                          "free_surface.pressure", "is not one of"));
+  EXPECT_EQ(load_case(write_case(minimal + "\n[free_surface]\npressure = \"extrapolated\"\n"), {})
+                .run.step.free_surface.pressure,
+            SurfacePressure::extrapolated);
   EXPECT_TRUE(has_problem(with("max = [0.2, 0.2]", "max = [0.2, -0.2]"), "geometry.fluid[0].max",
                           "greater than min"));
 }

@@ -1,6 +1,9 @@
 // NPCD against the plain number-density test on a perturbed block of fluid with a free surface on every side.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "../lattice.hpp"
 #include "mps/operators/reference_values.hpp"
 #include "mps/pressure/free_surface.hpp"
@@ -63,6 +66,81 @@ TYPED_TEST(FreeSurfaceDetection, NpcdMarksTheOuterLayerAndNothingInside) {
   }
   // the plain test alone marks inner particles of the perturbed block: what NPCD is there to correct
   EXPECT_GT(inner_marked_by_density, 0);
+}
+
+/// The extrapolated Dirichlet value of the top face of a block under the linear field of still water whose
+/// surface is l0 / 2 above the top layer's centres (where the fluid of the block ends): inner neighbours are
+/// the particles below the top layer. Returns P_i / (rho g l0 / 2) of the top-face particles at least three
+/// layers from the sides, the top layer's exact value.
+template <int Dim>
+std::vector<Real> top_face_ratios(int n, Real jitter) {
+  auto p = test::lattice<Dim>(n, l0, jitter, 7);
+  NeighborSearch<Dim> search({2.1 * l0}, {});
+  search.update(p, false, true);
+  const Stencil<Dim> s{p.position, search.list(2.1 * l0), Weight(2.1 * l0)};
+  constexpr Real rho_g = 1000 * 9.81;
+  const Real surface = n * l0;  // the top layer at (n - 1/2) l0
+  std::vector<Real> pressure(p.size());
+  for (Index i = 0; i < p.size(); ++i) pressure[i] = rho_g * (surface - p.position[i][Dim - 1]);
+  const auto layer = [&](Index i, int d) {
+    return static_cast<int>(i / static_cast<Index>(std::pow(n, d)) % n);
+  };
+  const auto top = [&](Index i) { return layer(i, Dim - 1) == n - 1; };
+  std::vector<Real> ratios;
+  for (Index i = 0; i < p.size(); ++i) {
+    bool away = top(i);
+    for (int d = 0; d < Dim - 1; ++d) away = away && layer(i, d) >= 3 && layer(i, d) <= n - 4;
+    if (!away) continue;
+    const Real value =
+        extrapolated_surface_pressure<Dim>(i, s, pressure, 0.5 * l0, [&](Index j) { return !top(j); });
+    ratios.push_back(value / (rho_g * (surface - p.position[i][Dim - 1])));
+  }
+  return ratios;
+}
+
+TYPED_TEST(FreeSurfaceDetection, ExtrapolatedSurfacePressureIsExactForStillWaterUnderAFlatSurface) {
+  constexpr int D = TypeParam::value;
+  const auto ratios = top_face_ratios<D>(D == 2 ? 12 : 8, 0.0);
+  ASSERT_FALSE(ratios.empty());
+  for (Real r : ratios) EXPECT_NEAR(r, 1.0, 1e-9);
+}
+
+TYPED_TEST(FreeSurfaceDetection, ExtrapolatedSurfacePressureStaysNearTheFieldOnADisorderedFace) {
+  constexpr int D = TypeParam::value;
+  const auto ratios = top_face_ratios<D>(D == 2 ? 12 : 8, 0.05);
+  ASSERT_FALSE(ratios.empty());
+  Real mean = 0;
+  for (Real r : ratios) {
+    EXPECT_NEAR(r, 1.0, 0.25);
+    mean += r / ratios.size();
+  }
+  EXPECT_NEAR(mean, 1.0, 0.05);
+}
+
+TEST(ExtrapolatedSurfacePressure, IsZeroForASplashAndFollowsTheGradient) {
+  auto p = test::lattice<2>(4, l0);
+  NeighborSearch<2> search({2.1 * l0}, {});
+  search.update(p, false, true);
+  const Stencil<2> s{p.position, search.list(2.1 * l0), Weight(2.1 * l0)};
+  // particle 0 at the block's lower left corner; its neighbours lie up and to the right of it
+  std::vector<Real> rising(p.size()), falling(p.size()), constant(p.size(), 500.0);
+  for (Index i = 0; i < p.size(); ++i) {
+    rising[i] = 1e4 * (p.position[i][0] + p.position[i][1]);
+    falling[i] = -rising[i] + 1e3;
+  }
+  const auto all = [](Index) { return true; };
+  EXPECT_EQ(extrapolated_surface_pressure<2>(0, s, rising, 0.5 * l0, [](Index) { return false; }), 0.0);
+  // a field that falls inwards (tension under the surface) gives a negative value, unclipped
+  EXPECT_NEAR(extrapolated_surface_pressure<2>(0, s, falling, 0.5 * l0, all),
+              -0.5 * l0 * 1e4 * std::sqrt(2.0), 0.5 * l0 * 1e4 * std::sqrt(2.0) * 0.05);
+  EXPECT_NEAR(extrapolated_surface_pressure<2>(0, s, constant, 0.5 * l0, all), 0.0, 1e-9);
+  // the gradient (1e4, 1e4) Pa/m along the diagonal towards the neighbours' centroid
+  EXPECT_NEAR(extrapolated_surface_pressure<2>(0, s, rising, 0.5 * l0, all), 0.5 * l0 * 1e4 * std::sqrt(2.0),
+              0.5 * l0 * 1e4 * std::sqrt(2.0) * 0.05);
+  // neighbours in a line do not span the plane: no gradient
+  EXPECT_EQ(extrapolated_surface_pressure<2>(0, s, rising, 0.5 * l0,
+                                             [&](Index j) { return p.position[j][1] < l0; }),
+            0.0);
 }
 
 }  // namespace

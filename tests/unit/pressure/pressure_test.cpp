@@ -62,6 +62,32 @@ struct Block {
   }
 };
 
+TEST(PressureSystem, GivenSurfacePressuresEnterTheRightHandSideAsTheirCouplings) {
+  // a constant field P = 100 Pa: A 1 = alpha rho / dt^2 + the couplings to the Dirichlet neighbours, so the
+  // right-hand side must grow by 100 (A 1 - alpha rho / dt^2) row by row, and the matrix stay the same
+  Block b(0.05);
+  const auto lap_ref = lattice_reference<2>(4.0 * l0, l0);
+  const PressureEquation eq{4.0 / (lap_ref.lambda * lap_ref.n0), 1e-8 * 1000 / 1e-6};
+  const Stencil<2> lap{b.p.position, b.search.list(4.0 * l0), Weight(4.0 * l0)};
+  const std::vector<Real> guess(b.p.size(), 0.0), given(b.p.size(), 100.0);
+  PressureSystem with;
+  assemble_pressure_system<2>(
+      b.p.size(), lap, eq, b.source, guess,
+      [&](Index i) { return carries_pressure(b.p.kind[i]) && !b.p.free_surface[i]; },
+      [&](Index j) { return carries_pressure(b.p.kind[j]); }, with, given);
+  ASSERT_EQ(with.n_unknowns(), b.sys.n_unknowns());
+  EXPECT_EQ(with.matrix.value, b.sys.matrix.value);
+  const Eigen::VectorXd row_sums = b.sys.matrix.full() * Eigen::VectorXd::Ones(b.sys.n_unknowns());
+  Index coupled = 0;
+  for (Index r = 0; r < with.n_unknowns(); ++r) {
+    const Real expected = 100.0 * (row_sums[r] - eq.compressibility);
+    EXPECT_NEAR(with.rhs[r] - b.sys.rhs[r], expected,
+                1e-9 * std::abs(b.sys.matrix.value[b.sys.matrix.row_start[r]]) * 100);
+    coupled += expected > 1e-6 ? 1 : 0;
+  }
+  EXPECT_GT(coupled, 50);  // the rows next to the surface
+}
+
 TEST(PressureSystem, UpperTriangleMatchesBruteForceAndIsPositiveDefinite) {
   Block b(0.15);
   ASSERT_GT(b.sys.n_unknowns(), 100);

@@ -16,6 +16,7 @@ import csv
 import os
 import subprocess
 import sys
+import tomllib
 
 import numpy as np
 
@@ -98,7 +99,10 @@ for r in rows:
           f"{r['measured_max']:>9.4g} {r['main_peak_lag_s']:>12.3f}")
 
 plt = v.pyplot()
-title = "Hadzic et al. (2005) floating box, l0 = 0.005 m, dt = 1e-3 s"
+with open(os.path.join(next(iter(runs.values()))[2], "case.toml"), "rb") as f:
+    resolved = tomllib.load(f)
+title = (f"Hadzic et al. (2005) floating box, l0 = 0.005 m, dt = 1e-3 s, c_s = {resolved['pressure']['c_s']} m/s, "
+         f"{v.surface_condition(resolved)}")
 
 
 def plot_series(series, name, what, height, xlim=None):

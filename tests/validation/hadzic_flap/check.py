@@ -65,7 +65,8 @@ for ax, name, x, (tm, em) in ((axes[0], "G1", 1.16, (t_m, eta_m)), (axes[1], "G2
     ax.legend(fontsize=8, loc="upper left")
 axes[1].set_xlabel("t [s]")
 fig.suptitle(f"Hadzic tank without the box: wave elevation, l0 = {case['particles']['spacing']} m, dt = "
-             f"{case['time']['dt']} s, {summary['scheme']}", fontsize=10)
+             f"{case['time']['dt']} s, {summary['scheme']}, c_s = {case['pressure']['c_s']} m/s, "
+             f"{v.surface_condition(case)}", fontsize=10)
 fig.tight_layout()
 fig.savefig(os.path.join(args.out, "hadzic_flap.png"), dpi=110)
 c.finish()
