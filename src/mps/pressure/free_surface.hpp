@@ -67,34 +67,34 @@ bool is_free_surface(Index i, ParticleKind kind, const Stencil<Dim>& s, std::spa
 template <int Dim, class Inner>
 Real extrapolated_surface_pressure(Index i, const Stencil<Dim>& s, std::span<const Real> p, Real offset,
                                    Inner&& inner) {
+  // the inner neighbours within the radius, with their offset from x_i and weight: two sweeps, the second
+  // about the centroid the first finds
+  const Vec<Dim> xi = s.x[i];
+  const auto for_each_inner = [&](auto&& visit) {
+    for (Index j : s.neighbors.of(i)) {
+      if (!inner(j)) continue;
+      const Vec<Dim> r = s.x[j] - xi;
+      const Real r2 = r.squaredNorm();
+      if (s.w.within(r2)) visit(j, r, s.w(std::sqrt(r2)));
+    }
+  };
   Vec<Dim> moment = Vec<Dim>::Zero();
   Real total = 0, weighted = 0;
-  const Vec<Dim> xi = s.x[i];
-  for (Index j : s.neighbors.of(i)) {
-    if (!inner(j)) continue;
-    const Vec<Dim> r = s.x[j] - xi;
-    const Real r2 = r.squaredNorm();
-    if (!s.w.within(r2)) continue;
-    const Real wij = s.w(std::sqrt(r2));
+  for_each_inner([&](Index j, const Vec<Dim>& r, Real wij) {
     moment += wij * r;
     weighted += wij * p[j];
     total += wij;
-  }
+  });
   if (!(total > 0)) return 0;
   const Vec<Dim> c = moment / total;
   const Real mean = weighted / total;
-  Eigen::Matrix<Real, Dim, Dim> m = Eigen::Matrix<Real, Dim, Dim>::Zero();
+  Mat<Dim> m = Mat<Dim>::Zero();
   Vec<Dim> b = Vec<Dim>::Zero();
-  for (Index j : s.neighbors.of(i)) {
-    if (!inner(j)) continue;
-    const Vec<Dim> r = s.x[j] - xi;
-    const Real r2 = r.squaredNorm();
-    if (!s.w.within(r2)) continue;
-    const Real wij = s.w(std::sqrt(r2));
+  for_each_inner([&](Index j, const Vec<Dim>& r, Real wij) {
     const Vec<Dim> q = r - c;
     m += wij * q * q.transpose();
     b += wij * q * (p[j] - mean);
-  }
+  });
   // a neighbourhood that does not span the space (all in a line) has no gradient
   const Real scale = s.w.radius * s.w.radius * total;
   if (!(m.determinant() > 1e-6 * std::pow(scale, Dim)) || !(c.norm() > 0)) return 0;
