@@ -14,6 +14,8 @@ struct Weight {
 
   /// The one distance test of every neighbour pass: true when 0 < |r_ij|^2 < r_e^2.
   bool within(Real r2) const { return r2 < radius2_ && r2 > 0; }
+  /// r_e^2 [m^2].
+  Real radius2() const { return radius2_; }
   /// w at distance r (only meaningful where `within` holds).
   Real operator()(Real r) const { return radius / r - 1; }
 

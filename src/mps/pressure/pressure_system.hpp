@@ -221,9 +221,14 @@ void assemble_pressure_system(Index n, const Stencil<Dim>& lap, const PressureEq
   parallel_for(rows, [&](Index r) {
     const Index i = sys.particle_of[r];
     const Vec<Dim> xi = lap.x[i];
+    const Real reach2 = lap.w.radius2();
     Index c = 1;
-    for (Index j : lap.neighbors.of(i))
-      if (sys.row_of[j] > r && lap.w.within((lap.x[j] - xi).squaredNorm())) ++c;
+    for (Index j : lap.neighbors.of(i)) {
+      // the column test and Weight::within as 0 or 1: no branch to mispredict (docs/performance.md)
+      const Real r2 = (lap.x[j] - xi).squaredNorm();
+      c += static_cast<Index>(sys.row_of[j] > r) & static_cast<Index>(r2 < reach2) &
+           static_cast<Index>(r2 > 0);
+    }
     a.row_start[r + 1] = c;
   });
   for (Index r = 0; r < rows; ++r) a.row_start[r + 1] += a.row_start[r];

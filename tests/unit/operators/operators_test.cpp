@@ -155,6 +155,51 @@ TYPED_TEST(Operators, MinimumPressureGradientRepelsFromEveryNeighbour) {
   EXPECT_GT(grad.dot(p.position[j] - p.position[c]), 0);  // -grad P points away from the high neighbour
 }
 
+TYPED_TEST(Operators, PressureGradientIsThatOfThePointOperatorsToTheBit) {
+  // pressure_gradient_at filters a row once and runs its sums over the kept neighbours: the result must be
+  // the three point operators' to the bit, with rows that hold neighbours beyond the radius (a skin) and
+  // neighbours that `accept` drops, for rows that fit its buffer and for rows too long for it
+  constexpr int D = TypeParam::value;
+  const int n = D == 2 ? 16 : 8;
+  auto p = test::lattice<D>(n, l0, 0.25, 5);
+  std::vector<Real> pressure(p.size());
+  for (Index i = 0; i < p.size(); ++i)
+    pressure[i] = 1000 * std::sin(40 * p.position[i].sum()) + 37 * static_cast<Real>((i * 7919) % 13);
+  const auto accept = [](Index j) { return j % 5 != 3; };
+  const Real re = 2.1 * l0, n0 = lattice_reference<D>(re, l0).n0;
+  // lists to 2.5 l0 (about 20 and 65 entries a row) and to 7 l0 (about 150 in 2D, the whole block in 3D: the
+  // longest take the point operators' path)
+  for (const Real list_radius : {2.5 * l0, 7.0 * l0}) {
+    NeighborSearch<D> search({list_radius}, {});
+    search.update(p, false, true);
+    const Stencil<D> s{p.position, search.list(list_radius), Weight(re)};
+    for (const auto reference : {GradientReference::minimum, GradientReference::own})
+      for (const auto method : {GradientMethod::zeroth_order, GradientMethod::corrected})
+        for (const bool on_surface : {false, true}) {
+          GradientSettings g;
+          g.reference = reference;
+          g.method = method;
+          for (Index i = 0; i < p.size(); ++i) {
+            const auto fused =
+                pressure_gradient_at(i, s, std::span<const Real>(pressure), n0, g, accept, on_surface);
+            const Real p_ref = reference == GradientReference::minimum
+                                   ? minimum_pressure_at(i, s, std::span<const Real>(pressure), accept)
+                                   : pressure[i];
+            const Vec<D> sum = gradient_sum_at(i, s, std::span<const Real>(pressure), p_ref, accept);
+            Vec<D> expected = (D / n0) * sum;
+            bool fell_back = method == GradientMethod::corrected;
+            if (method == GradientMethod::corrected && !on_surface) {
+              const Mat<D> m = moment_matrix_at(i, s, accept);
+              fell_back = !(smallest_eigenvalue<D>(m) >= g.min_eigenvalue * n0 / D);
+              if (!fell_back) expected = m.inverse() * sum;
+            }
+            ASSERT_EQ(fused.fell_back, fell_back) << "particle " << i;
+            for (int d = 0; d < D; ++d) ASSERT_EQ(fused.gradient[d], expected[d]) << "particle " << i;
+          }
+        }
+  }
+}
+
 }  // namespace
 }  // namespace mps
 
