@@ -65,6 +65,30 @@ Real divergence_at(Index i, const Stencil<Dim>& s, std::span<const Vec<Dim>> u, 
   return Dim / n0 * sum;
 }
 
+/// n_i and <div u>_i over one row in one pass, each neighbour's weight computed once: the values of
+/// number_density_at and divergence_at (radius and row of `s`, reference n0 `n0_div`) to the bit, for the
+/// divergence-free terms, which need both at the same positions.
+struct DensityAndDivergence {
+  Real density = 0;
+  Real divergence = 0;
+};
+
+template <int Dim>
+DensityAndDivergence density_and_divergence_at(Index i, const Stencil<Dim>& s, std::span<const Vec<Dim>> u,
+                                               Real n0_div) {
+  Real n = 0, sum = 0;
+  const Vec<Dim> xi = s.x[i];
+  for (Index j : s.neighbors.of(i)) {
+    const Vec<Dim> r = s.x[j] - xi;
+    const Real r2 = r.squaredNorm();
+    if (!s.w.within(r2)) continue;
+    const Real wij = s.w(std::sqrt(r2));
+    n += wij;
+    sum += (u[j] - u[i]).dot(r) / r2 * wij;
+  }
+  return {n, Dim / n0_div * sum};
+}
+
 /// Which pressure the gradient subtracts from P_j.
 enum class GradientReference {
   minimum,  ///< Phat_i, the smallest pressure among i and its neighbours (paper Eq. 2): keeps particles apart

@@ -104,7 +104,7 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
   }
 
   // 2. Number density n* at r*, free-surface flags
-  report.surface_particles = evaluate_density_and_surface(p);
+  report.surface_particles = evaluate_density_and_surface(p, fuses_divergence());
   t = timer.add(Stage::number_density, t);
 
   // 3. PPE: <lap P> - alpha rho / dt^2 P = source, P given on the free surface (0, or extrapolated to
@@ -202,9 +202,31 @@ Index SemiImplicitStep<Dim>::collide(ParticleSet<Dim>& p) {
 }
 
 template <int Dim>
-Index SemiImplicitStep<Dim>::evaluate_density_and_surface(ParticleSet<Dim>& p) {
+bool SemiImplicitStep<Dim>::fuses_divergence() const {
+  return source_term_.divergence != 0 && settings_.radii.divergence == settings_.radii.number_density;
+}
+
+template <int Dim>
+Index SemiImplicitStep<Dim>::evaluate_density_and_surface(ParticleSet<Dim>& p, bool with_divergence) {
   const auto s = stencil(p, settings_.radii.number_density);
-  parallel_for(p.n_active(), [&](Index i) { p.number_density[i] = number_density_at(i, s); });
+  if (with_divergence) {
+    // the DF terms' <div u*> in the same pass (the same row and positions; compute_source takes it)
+    const std::span<const Vec<Dim>> u(p.velocity.data(), p.n_active());
+    const Real n0_div = references_.divergence.n0;
+    divergence_.resize(p.n_active());
+    parallel_for(p.n_active(), [&](Index i) {
+      if (!carries_pressure(p.kind[i])) {
+        p.number_density[i] = number_density_at(i, s);
+        return;
+      }
+      const auto d = density_and_divergence_at(i, s, u, n0_div);
+      p.number_density[i] = d.density;
+      divergence_[i] = d.divergence;
+    });
+  } else {
+    divergence_.clear();
+    parallel_for(p.n_active(), [&](Index i) { p.number_density[i] = number_density_at(i, s); });
+  }
   return detect_free_surface<Dim>(p.n_active(), p.kind, s, p.number_density, references_.number_density.n0,
                                   settings_.spacing, settings_.free_surface, p.free_surface);
 }
@@ -219,6 +241,12 @@ void SemiImplicitStep<Dim>::compute_source(const ParticleSet<Dim>& p) {
                                             : std::span<const Real>(p.number_density);
   if (source_term_.divergence == 0) {
     parallel_for(n, [&](Index i) { source_[i] = source_term_.at(density[i], n0, 0); });
+    return;
+  }
+  if (static_cast<Index>(divergence_.size()) == n) {  // evaluated with n*
+    parallel_for(n, [&](Index i) {
+      source_[i] = carries_pressure(p.kind[i]) ? source_term_.at(density[i], n0, divergence_[i]) : 0;
+    });
     return;
   }
   const auto div = stencil(p, settings_.radii.divergence);

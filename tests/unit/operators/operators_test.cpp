@@ -155,6 +155,25 @@ TYPED_TEST(Operators, MinimumPressureGradientRepelsFromEveryNeighbour) {
   EXPECT_GT(grad.dot(p.position[j] - p.position[c]), 0);  // -grad P points away from the high neighbour
 }
 
+TYPED_TEST(Operators, DensityAndDivergenceAreThoseOfTheirPointOperatorsToTheBit) {
+  constexpr int D = TypeParam::value;
+  const int n = D == 2 ? 14 : 7;
+  auto p = test::lattice<D>(n, l0, 0.25, 9);
+  std::vector<Vec<D>> u(p.size());
+  for (Index i = 0; i < p.size(); ++i)
+    for (int d = 0; d < D; ++d) u[i][d] = std::sin(30 * p.position[i][d] + d) + 1e-3 * ((i * 31) % 7);
+  const Real re = 2.1 * l0, n0 = lattice_reference<D>(re, l0).n0;
+  NeighborSearch<D> search({re}, {0.4 * l0});  // with a skin: rows hold neighbours beyond the radius
+  search.update(p, false, true);
+  const Stencil<D> s{p.position, search.list(re), Weight(re)};
+  const std::span<const Vec<D>> velocity(u);
+  for (Index i = 0; i < p.size(); ++i) {
+    const auto both = density_and_divergence_at(i, s, velocity, n0);
+    ASSERT_EQ(both.density, number_density_at(i, s)) << "particle " << i;
+    ASSERT_EQ(both.divergence, divergence_at(i, s, velocity, n0)) << "particle " << i;
+  }
+}
+
 TYPED_TEST(Operators, PressureGradientIsThatOfThePointOperatorsToTheBit) {
   // pressure_gradient_at filters a row once and runs its sums over the kept neighbours: the result must be
   // the three point operators' to the bit, with rows that hold neighbours beyond the radius (a skin) and
