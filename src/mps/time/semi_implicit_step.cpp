@@ -103,7 +103,8 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
     t = timer.add(Stage::neighbor_search, t);
   }
 
-  // 2. Number density n* at r*, free-surface flags
+  // 2. Number density n* at r*, free-surface flags (and the DF terms' <div u*>, in the same pass over the
+  // rows)
   report.surface_particles = evaluate_density_and_surface(p, fuses_divergence());
   t = timer.add(Stage::number_density, t);
 
