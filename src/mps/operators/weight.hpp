@@ -14,8 +14,9 @@ struct Weight {
 
   /// The one distance test of every neighbour pass: true when 0 < |r_ij|^2 < r_e^2.
   bool within(Real r2) const { return r2 < radius2_ && r2 > 0; }
-  /// r_e^2 [m^2].
-  Real radius2() const { return radius2_; }
+  /// `within` as 0 or 1, without a branch (for the loops that filter a row by adding it up:
+  /// docs/performance.md).
+  int within_count(Real r2) const { return static_cast<int>(r2 < radius2_) & static_cast<int>(r2 > 0); }
   /// w at distance r (only meaningful where `within` holds).
   Real operator()(Real r) const { return radius / r - 1; }
 

@@ -75,15 +75,13 @@ GradientResult<Dim> pressure_gradient_at(Index i, const Stencil<Dim>& s, std::sp
   Real r2_of[capacity], w_of[capacity];
   std::size_t n = 0;
   const Vec<Dim> xi = s.x[i];
-  const Real reach2 = s.w.radius2();
   for (const Index j : row) {
     const Real r2 = (s.x[j] - xi).squaredNorm();
     kept[n] = j;
     r2_of[n] = r2;
-    // Weight::within and accept as 0 or 1: the row's pattern of kept and dropped neighbours is one no
+    // accept and the distance test as 0 or 1: the row's pattern of kept and dropped neighbours is one no
     // branch predictor learns once the particles are disordered (docs/performance.md)
-    n += static_cast<std::size_t>(static_cast<bool>(accept(j))) & static_cast<std::size_t>(r2 < reach2) &
-         static_cast<std::size_t>(r2 > 0);
+    n += static_cast<std::size_t>(static_cast<int>(static_cast<bool>(accept(j))) & s.w.within_count(r2));
   }
   for (std::size_t k = 0; k < n; ++k) w_of[k] = s.w(std::sqrt(r2_of[k]));
   Real p_ref = p[i];

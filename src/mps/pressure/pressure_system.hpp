@@ -221,13 +221,10 @@ void assemble_pressure_system(Index n, const Stencil<Dim>& lap, const PressureEq
   parallel_for(rows, [&](Index r) {
     const Index i = sys.particle_of[r];
     const Vec<Dim> xi = lap.x[i];
-    const Real reach2 = lap.w.radius2();
     Index c = 1;
     for (Index j : lap.neighbors.of(i)) {
-      // the column test and Weight::within as 0 or 1: no branch to mispredict (docs/performance.md)
-      const Real r2 = (lap.x[j] - xi).squaredNorm();
-      c += static_cast<Index>(sys.row_of[j] > r) & static_cast<Index>(r2 < reach2) &
-           static_cast<Index>(r2 > 0);
+      // the column test and the distance test as 0 or 1: no branch to mispredict (docs/performance.md)
+      c += static_cast<Index>(sys.row_of[j] > r) & lap.w.within_count((lap.x[j] - xi).squaredNorm());
     }
     a.row_start[r + 1] = c;
   });

@@ -105,7 +105,7 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
 
   // 2. Number density n* at r*, free-surface flags (and the DF terms' <div u*>, in the same pass over the
   // rows)
-  report.surface_particles = evaluate_density_and_surface(p, fuses_divergence());
+  report.surface_particles = evaluate_density_and_surface(p);
   t = timer.add(Stage::number_density, t);
 
   // 3. PPE: <lap P> - alpha rho / dt^2 P = source, P given on the free surface (0, or extrapolated to
@@ -208,9 +208,9 @@ bool SemiImplicitStep<Dim>::fuses_divergence() const {
 }
 
 template <int Dim>
-Index SemiImplicitStep<Dim>::evaluate_density_and_surface(ParticleSet<Dim>& p, bool with_divergence) {
+Index SemiImplicitStep<Dim>::evaluate_density_and_surface(ParticleSet<Dim>& p) {
   const auto s = stencil(p, settings_.radii.number_density);
-  if (with_divergence) {
+  if (fuses_divergence()) {
     // the DF terms' <div u*> in the same pass (the same row and positions; compute_source takes it)
     const std::span<const Vec<Dim>> u(p.velocity.data(), p.n_active());
     const Real n0_div = references_.divergence.n0;
@@ -225,7 +225,6 @@ Index SemiImplicitStep<Dim>::evaluate_density_and_surface(ParticleSet<Dim>& p, b
       divergence_[i] = d.divergence;
     });
   } else {
-    divergence_.clear();
     parallel_for(p.n_active(), [&](Index i) { p.number_density[i] = number_density_at(i, s); });
   }
   return detect_free_surface<Dim>(p.n_active(), p.kind, s, p.number_density, references_.number_density.n0,
@@ -244,7 +243,7 @@ void SemiImplicitStep<Dim>::compute_source(const ParticleSet<Dim>& p) {
     parallel_for(n, [&](Index i) { source_[i] = source_term_.at(density[i], n0, 0); });
     return;
   }
-  if (static_cast<Index>(divergence_.size()) == n) {  // evaluated with n*
+  if (fuses_divergence()) {  // evaluated with n* (evaluate_density_and_surface)
     parallel_for(n, [&](Index i) {
       source_[i] = carries_pressure(p.kind[i]) ? source_term_.at(density[i], n0, divergence_[i]) : 0;
     });

@@ -54,7 +54,7 @@ class SemiImplicitStep {
   Stencil<Dim> stencil(const ParticleSet<Dim>& p, Real radius_in_l0) const;
   void predict(ParticleSet<Dim>& p, const StepForcing& forcing);
   Index collide(ParticleSet<Dim>& p);
-  Index evaluate_density_and_surface(ParticleSet<Dim>& p, bool with_divergence = false);
+  Index evaluate_density_and_surface(ParticleSet<Dim>& p);
   bool fuses_divergence() const;
   void compute_source(const ParticleSet<Dim>& p);
   void surface_dirichlet(const ParticleSet<Dim>& p);
@@ -75,7 +75,7 @@ class SemiImplicitStep {
   PressureSystem system_;
   std::vector<Real> start_density_;  // n^t of the divergence-free terms
   std::vector<Real> source_;
-  std::vector<Real> divergence_;  // <div u*> of the DF terms, when evaluated with the number density
+  std::vector<Real> divergence_;  // <div u*> of the DF terms, evaluated with n* when fuses_divergence()
   std::vector<Real>
       surface_pressure_;  // Dirichlet P of the free-surface particles (extrapolated), else empty
   std::vector<Vec<Dim>> scratch_vectors_;

@@ -1,6 +1,9 @@
 // The MPS operators against analytic fields, in 2D and 3D.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "../lattice.hpp"
 #include "mps/operators/point_operators.hpp"
 #include "mps/operators/reference_values.hpp"
@@ -29,6 +32,14 @@ TEST(ReferenceValues, TwoDimensionalLatticeSums) {
   // lattice points at exactly r_e carry w = 0 and are excluded by the same strict test
   const auto four = lattice_reference<2>(4.0 * l0, l0);
   EXPECT_NEAR(four.n0, lattice_reference<2>(4.0 * l0 * (1 - 1e-12), l0).n0, 1e-9);
+}
+
+TEST(Weight, WithinCountIsWithinAsZeroOrOne) {
+  const Weight w(2.1 * l0);
+  const Real r2e = (2.1 * l0) * (2.1 * l0);
+  for (const Real r2 : {0.0, -1e-30, 1e-30, 0.5 * r2e, std::nextafter(r2e, 0.0), r2e, 2 * r2e,
+                        std::numeric_limits<Real>::quiet_NaN()})
+    EXPECT_EQ(w.within_count(r2), w.within(r2) ? 1 : 0) << r2;
 }
 
 TYPED_TEST(Operators, NumberDensityOfTheLatticeInteriorIsN0) {
