@@ -226,7 +226,9 @@ void print_case_facts(const Case& c) {
       "            free surface: {}, P = 0 {}, gradient: {}\n",
       s.free_surface.method == FreeSurfaceMethod::npcd ? "NPCD" : "number density",
       s.free_surface.pressure == SurfacePressure::zero ? "at the surface particles"
-                                                       : "l0 / 2 beyond the surface particles (extrapolated)",
+      : s.free_surface.pressure == SurfacePressure::extrapolated
+          ? "l0 / 2 beyond the surface particles (extrapolated)"
+          : "l0 / 2 beyond the surface particles (hydrostatic)",
       s.gradient.method == GradientMethod::corrected ? "corrected (Wang et al. 2017)" : "zeroth order");
   fmt::print("time        dt = {:g} s, end = {:g} s, {} steps, snapshots every {:g} s\n", dt, c.run.time.end,
              std::llround(c.run.time.end / dt), c.run.time.output_interval);

@@ -226,9 +226,10 @@ Case load_case_text(std::string_view text, const std::filesystem::path& file,
     fs.method = r.choice<FreeSurfaceMethod>(
         "method", "npcd",
         {{"number-density", FreeSurfaceMethod::number_density}, {"npcd", FreeSurfaceMethod::npcd}});
-    fs.pressure = r.choice<SurfacePressure>(
-        "pressure", "zero",
-        {{"zero", SurfacePressure::zero}, {"extrapolated", SurfacePressure::extrapolated}});
+    fs.pressure = r.choice<SurfacePressure>("pressure", "zero",
+                                            {{"zero", SurfacePressure::zero},
+                                             {"extrapolated", SurfacePressure::extrapolated},
+                                             {"hydrostatic", SurfacePressure::hydrostatic}});
     fs.beta = r.number("beta", c.dimension == 3 ? 0.98 : 0.97, Range{0, 1, true, false});
     fs.npcd_delta = r.number("npcd_delta", 0.2, positive);
     fs.npcd_min_density = r.number("npcd_min_density", 0.9, between(0, 1));

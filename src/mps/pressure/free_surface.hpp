@@ -20,9 +20,14 @@ enum class FreeSurfaceMethod {
 
 /// Where the Dirichlet condition P = 0 of the free surface is put.
 enum class SurfacePressure {
-  zero,          ///< at the surface particles' centres: P = 0 there (the paper's, and MPS's usual, condition)
+  zero,          ///< at the surface particles' centres: P = 0 there (the paper's, and MPS's usual, condition;
+                 ///< the column then falls short of rho g h by about rho g l0 / 2)
   extrapolated,  ///< half a spacing beyond them, where the fluid ends: each surface particle gets half a
-                 ///< spacing times its inner neighbours' pressure gradient (extrapolated_surface_pressure)
+                 ///< spacing times its inner neighbours' pressure gradient of the last step
+                 ///< (extrapolated_surface_pressure)
+  hydrostatic,   ///< half a spacing beyond them, with the hydrostatic gradient rho g: each surface particle
+                 ///< gets the weight of half a spacing of water along its inward normal
+                 ///< (hydrostatic_surface_pressure)
 };
 
 struct FreeSurfaceSettings {
@@ -100,6 +105,27 @@ Real extrapolated_surface_pressure(Index i, const Stencil<Dim>& s, std::span<con
   if (!(m.determinant() > 1e-6 * std::pow(scale, Dim)) || !(c.norm() > 0)) return 0;
   const Vec<Dim> g = m.ldlt().solve(b);
   return offset * g.dot(c.normalized());
+}
+
+/// The pressure of a surface particle i whose P = 0 lies half a spacing (`offset` [m]) beyond it, along the
+/// outward normal -e (e the unit vector from x_i towards the weighted centroid of its inner neighbours), with
+/// the hydrostatic gradient: P = offset rho max(0, g . e). No step's pressure enters, so nothing of the
+/// dynamic field is fed back; for still water under a flat surface it is rho g l0 / 2, the value the column
+/// lacks under P = 0 at the particles. An underside (the water above, g . e < 0) and a splash without inner
+/// neighbours keep P = 0.
+template <int Dim, class Inner>
+Real hydrostatic_surface_pressure(Index i, const Stencil<Dim>& s, Real offset, Real density,
+                                  const Vec<Dim>& g, Inner&& inner) {
+  const Vec<Dim> xi = s.x[i];
+  Vec<Dim> moment = Vec<Dim>::Zero();
+  for (Index j : s.neighbors.of(i)) {
+    if (!inner(j)) continue;
+    const Vec<Dim> r = s.x[j] - xi;
+    const Real r2 = r.squaredNorm();
+    if (s.w.within(r2)) moment += s.w(std::sqrt(r2)) * r;
+  }
+  if (!(moment.norm() > 0)) return 0;
+  return offset * density * std::max(Real(0), g.dot(moment.normalized()));
 }
 
 /// Marks the free surface among the first `n` particles (dummies are never marked); returns how many are

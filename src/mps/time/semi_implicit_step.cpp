@@ -111,7 +111,7 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
   // 3. PPE: <lap P> - alpha rho / dt^2 P = source, P given on the free surface (0, or extrapolated to
   // where the fluid ends from the last step's pressure)
   compute_source(p);
-  surface_dirichlet(p);
+  surface_dirichlet(p, forcing.gravity_factor);
   const auto lap = stencil(p, settings_.radii.laplacian);
   const auto* kind = p.kind.data();
   const auto* surface = p.free_surface.data();
@@ -259,7 +259,7 @@ void SemiImplicitStep<Dim>::compute_source(const ParticleSet<Dim>& p) {
 }
 
 template <int Dim>
-void SemiImplicitStep<Dim>::surface_dirichlet(const ParticleSet<Dim>& p) {
+void SemiImplicitStep<Dim>::surface_dirichlet(const ParticleSet<Dim>& p, Real gravity_factor) {
   if (settings_.free_surface.pressure == SurfacePressure::zero) {
     surface_pressure_.clear();
     return;
@@ -272,6 +272,16 @@ void SemiImplicitStep<Dim>::surface_dirichlet(const ParticleSet<Dim>& p) {
   const auto inner = [&](Index j) { return carries_pressure(kind[j]) && !surface[j]; };
   const Real offset = 0.5 * settings_.spacing;
   surface_pressure_.resize(p.n_active());
+  if (settings_.free_surface.pressure == SurfacePressure::hydrostatic) {
+    const Vec<Dim> g = gravity_factor * settings_.gravity;
+    parallel_for(p.n_active(), [&](Index i) {
+      surface_pressure_[i] =
+          surface[i] && carries_pressure(kind[i])
+              ? hydrostatic_surface_pressure<Dim>(i, s, offset, settings_.density, g, inner)
+              : 0;
+    });
+    return;
+  }
   parallel_for(p.n_active(), [&](Index i) {
     surface_pressure_[i] =
         surface[i] && carries_pressure(kind[i])

@@ -57,7 +57,7 @@ class SemiImplicitStep {
   Index evaluate_density_and_surface(ParticleSet<Dim>& p);
   bool fuses_divergence() const;
   void compute_source(const ParticleSet<Dim>& p);
-  void surface_dirichlet(const ParticleSet<Dim>& p);
+  void surface_dirichlet(const ParticleSet<Dim>& p, Real gravity_factor);
   SolveStats solve_pressure(ParticleSet<Dim>& p);
   Index correct(ParticleSet<Dim>& p);
   void shift(ParticleSet<Dim>& p);

@@ -139,6 +139,9 @@ TEST(CaseReader, ImpossibleValuesAreRefused) {
   EXPECT_EQ(load_case(write_case(minimal + "\n[free_surface]\npressure = \"extrapolated\"\n"), {})
                 .run.step.free_surface.pressure,
             SurfacePressure::extrapolated);
+  EXPECT_EQ(load_case(write_case(minimal + "\n[free_surface]\npressure = \"hydrostatic\"\n"), {})
+                .run.step.free_surface.pressure,
+            SurfacePressure::hydrostatic);
   EXPECT_TRUE(has_problem(with("max = [0.2, 0.2]", "max = [0.2, -0.2]"), "geometry.fluid[0].max",
                           "greater than min"));
 }

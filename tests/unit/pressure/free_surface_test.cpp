@@ -143,5 +143,65 @@ TEST(ExtrapolatedSurfacePressure, IsZeroForASplashAndFollowsTheGradient) {
             0.0);
 }
 
+/// The hydrostatic Dirichlet value of the top face of a block (inner neighbours: the particles below the top
+/// layer) under gravity g, as a fraction of rho |g| l0 / 2, for the top-face particles at least three layers
+/// from the sides.
+template <int Dim>
+std::vector<Real> hydrostatic_top_face_ratios(int n, Real jitter, const Vec<Dim>& g) {
+  auto p = test::lattice<Dim>(n, l0, jitter, 7);
+  NeighborSearch<Dim> search({2.1 * l0}, {});
+  search.update(p, false, true);
+  const Stencil<Dim> s{p.position, search.list(2.1 * l0), Weight(2.1 * l0)};
+  const auto layer = [&](Index i, int d) {
+    return static_cast<int>(i / static_cast<Index>(std::pow(n, d)) % n);
+  };
+  const auto top = [&](Index i) { return layer(i, Dim - 1) == n - 1; };
+  std::vector<Real> ratios;
+  for (Index i = 0; i < p.size(); ++i) {
+    bool away = top(i);
+    for (int d = 0; d < Dim - 1; ++d) away = away && layer(i, d) >= 3 && layer(i, d) <= n - 4;
+    if (!away) continue;
+    const Real value =
+        hydrostatic_surface_pressure<Dim>(i, s, 0.5 * l0, 1000.0, g, [&](Index j) { return !top(j); });
+    ratios.push_back(value / (1000.0 * g.norm() * 0.5 * l0));
+  }
+  return ratios;
+}
+
+TYPED_TEST(FreeSurfaceDetection, HydrostaticSurfacePressureIsHalfASpacingOfWaterUnderAFlatSurface) {
+  constexpr int D = TypeParam::value;
+  Vec<D> g = Vec<D>::Zero();
+  g[D - 1] = -9.81;
+  const auto ratios = hydrostatic_top_face_ratios<D>(D == 2 ? 12 : 8, 0.0, g);
+  ASSERT_FALSE(ratios.empty());
+  for (Real r : ratios) EXPECT_NEAR(r, 1.0, 1e-12);
+  // on a disordered face the normal tilts a little: within a few per cent, never above rho g l0 / 2
+  for (Real r : hydrostatic_top_face_ratios<D>(D == 2 ? 12 : 8, 0.05, g)) {
+    EXPECT_GT(r, 0.9);
+    EXPECT_LE(r, 1.0 + 1e-12);
+  }
+  // the same face as the underside of water held up by a lid (gravity pointing away from the water): 0
+  for (Real r : hydrostatic_top_face_ratios<D>(D == 2 ? 12 : 8, 0.0, Vec<D>(-g))) EXPECT_EQ(r, 0.0);
+}
+
+TEST(HydrostaticSurfacePressure, FollowsTheNormalAndIsZeroForASplash) {
+  auto p = test::lattice<2>(4, l0);
+  NeighborSearch<2> search({2.1 * l0}, {});
+  search.update(p, false, true);
+  const Stencil<2> s{p.position, search.list(2.1 * l0), Weight(2.1 * l0)};
+  const Vec<2> g(0.0, -9.81);
+  const auto all = [](Index) { return true; };
+  // particle 12 at the block's upper left corner: its neighbours' centroid lies down and to the right, along
+  // the diagonal, so P = rho |g| (l0 / 2) cos 45 deg
+  ASSERT_NEAR(p.position[12][0], 0.5 * l0, 1e-12);
+  ASSERT_NEAR(p.position[12][1], 3.5 * l0, 1e-12);
+  EXPECT_NEAR(hydrostatic_surface_pressure<2>(12, s, 0.5 * l0, 1000.0, g, all),
+              1000.0 * 9.81 * 0.5 * l0 / std::sqrt(2.0), 1e-9);
+  // particle 0 at the lower left corner: the water lies above it, an underside
+  EXPECT_EQ(hydrostatic_surface_pressure<2>(0, s, 0.5 * l0, 1000.0, g, all), 0.0);
+  // no inner neighbour: a splash
+  EXPECT_EQ(hydrostatic_surface_pressure<2>(12, s, 0.5 * l0, 1000.0, g, [](Index) { return false; }), 0.0);
+}
+
 }  // namespace
 }  // namespace mps
