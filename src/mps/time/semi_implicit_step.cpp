@@ -108,8 +108,8 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
   report.surface_particles = evaluate_density_and_surface(p);
   t = timer.add(Stage::number_density, t);
 
-  // 3. PPE: <lap P> - alpha rho / dt^2 P = source, P given on the free surface (0, or extrapolated to
-  // where the fluid ends from the last step's pressure)
+  // 3. PPE: <lap P> - alpha rho / dt^2 P = source, P given on the free surface (0, or carried to where the
+  // fluid ends with the last step's inner gradient or with the hydrostatic one)
   compute_source(p);
   surface_dirichlet(p, forcing.gravity_factor);
   const auto lap = stencil(p, settings_.radii.laplacian);
@@ -264,8 +264,8 @@ void SemiImplicitStep<Dim>::surface_dirichlet(const ParticleSet<Dim>& p, Real gr
     surface_pressure_.clear();
     return;
   }
-  // the surface half a spacing beyond each surface particle; the gradient of its inner neighbours is that of
-  // the last step's pressure (a lag of one step)
+  // the surface half a spacing beyond each surface particle; the gradient is rho g (hydrostatic) or that of
+  // its inner neighbours in the last step's pressure (extrapolated: a lag of one step)
   const auto s = stencil(p, settings_.radii.gradient);
   const auto* kind = p.kind.data();
   const auto* surface = p.free_surface.data();
