@@ -68,34 +68,44 @@ TYPED_TEST(FreeSurfaceDetection, NpcdMarksTheOuterLayerAndNothingInside) {
   EXPECT_GT(inner_marked_by_density, 0);
 }
 
+/// `ratio(i, s, x, inner)` for the top-face particles i of an n^Dim block, at least three layers from the
+/// sides, whose inner neighbours are the particles below the top layer.
+template <int Dim, class Ratio>
+std::vector<Real> over_top_face(int n, Real jitter, Ratio&& ratio) {
+  auto p = test::lattice<Dim>(n, l0, jitter, 7);
+  NeighborSearch<Dim> search({2.1 * l0}, {});
+  search.update(p, false, true);
+  const Stencil<Dim> s{p.position, search.list(2.1 * l0), Weight(2.1 * l0)};
+  const auto layer = [&](Index i, int d) {
+    return static_cast<int>(i / static_cast<Index>(std::pow(n, d)) % n);
+  };
+  const auto top = [&](Index i) { return layer(i, Dim - 1) == n - 1; };
+  const auto inner = [&](Index j) { return !top(j); };
+  std::vector<Real> ratios;
+  for (Index i = 0; i < p.size(); ++i) {
+    bool away = top(i);
+    for (int d = 0; d < Dim - 1; ++d) away = away && layer(i, d) >= 3 && layer(i, d) <= n - 4;
+    if (away) ratios.push_back(ratio(i, s, std::span<const Vec<Dim>>(p.position), inner));
+  }
+  return ratios;
+}
+
 /// The extrapolated Dirichlet value of the top face of a block under the linear field of still water whose
 /// surface is l0 / 2 above the top layer's centres (where the fluid of the block ends): inner neighbours are
 /// the particles below the top layer. Returns P_i / (rho g l0 / 2) of the top-face particles at least three
 /// layers from the sides, the top layer's exact value.
 template <int Dim>
 std::vector<Real> top_face_ratios(int n, Real jitter) {
-  auto p = test::lattice<Dim>(n, l0, jitter, 7);
-  NeighborSearch<Dim> search({2.1 * l0}, {});
-  search.update(p, false, true);
-  const Stencil<Dim> s{p.position, search.list(2.1 * l0), Weight(2.1 * l0)};
   constexpr Real rho_g = 1000 * 9.81;
   const Real surface = n * l0;  // the top layer at (n - 1/2) l0
-  std::vector<Real> pressure(p.size());
-  for (Index i = 0; i < p.size(); ++i) pressure[i] = rho_g * (surface - p.position[i][Dim - 1]);
-  const auto layer = [&](Index i, int d) {
-    return static_cast<int>(i / static_cast<Index>(std::pow(n, d)) % n);
-  };
-  const auto top = [&](Index i) { return layer(i, Dim - 1) == n - 1; };
-  std::vector<Real> ratios;
-  for (Index i = 0; i < p.size(); ++i) {
-    bool away = top(i);
-    for (int d = 0; d < Dim - 1; ++d) away = away && layer(i, d) >= 3 && layer(i, d) <= n - 4;
-    if (!away) continue;
-    const Real value =
-        extrapolated_surface_pressure<Dim>(i, s, pressure, 0.5 * l0, [&](Index j) { return !top(j); });
-    ratios.push_back(value / (rho_g * (surface - p.position[i][Dim - 1])));
-  }
-  return ratios;
+  std::vector<Real> pressure;
+  return over_top_face<Dim>(
+      n, jitter, [&](Index i, const Stencil<Dim>& s, std::span<const Vec<Dim>> x, const auto& inner) {
+        if (pressure.empty())  // the linear field of still water, once
+          for (const auto& xk : x) pressure.push_back(rho_g * (surface - xk[Dim - 1]));
+        const Real value = extrapolated_surface_pressure<Dim>(i, s, pressure, 0.5 * l0, inner);
+        return value / (rho_g * (surface - x[i][Dim - 1]));
+      });
 }
 
 TYPED_TEST(FreeSurfaceDetection, ExtrapolatedSurfacePressureIsExactForStillWaterUnderAFlatSurface) {
@@ -148,24 +158,11 @@ TEST(ExtrapolatedSurfacePressure, IsZeroForASplashAndFollowsTheGradient) {
 /// from the sides.
 template <int Dim>
 std::vector<Real> hydrostatic_top_face_ratios(int n, Real jitter, const Vec<Dim>& g) {
-  auto p = test::lattice<Dim>(n, l0, jitter, 7);
-  NeighborSearch<Dim> search({2.1 * l0}, {});
-  search.update(p, false, true);
-  const Stencil<Dim> s{p.position, search.list(2.1 * l0), Weight(2.1 * l0)};
-  const auto layer = [&](Index i, int d) {
-    return static_cast<int>(i / static_cast<Index>(std::pow(n, d)) % n);
-  };
-  const auto top = [&](Index i) { return layer(i, Dim - 1) == n - 1; };
-  std::vector<Real> ratios;
-  for (Index i = 0; i < p.size(); ++i) {
-    bool away = top(i);
-    for (int d = 0; d < Dim - 1; ++d) away = away && layer(i, d) >= 3 && layer(i, d) <= n - 4;
-    if (!away) continue;
-    const Real value =
-        hydrostatic_surface_pressure<Dim>(i, s, 0.5 * l0, 1000.0, g, [&](Index j) { return !top(j); });
-    ratios.push_back(value / (1000.0 * g.norm() * 0.5 * l0));
-  }
-  return ratios;
+  return over_top_face<Dim>(
+      n, jitter, [&](Index i, const Stencil<Dim>& s, std::span<const Vec<Dim>>, const auto& inner) {
+        return hydrostatic_surface_pressure<Dim>(i, s, 0.5 * l0, 1000.0, g, inner) /
+               (1000.0 * g.norm() * 0.5 * l0);
+      });
 }
 
 TYPED_TEST(FreeSurfaceDetection, HydrostaticSurfacePressureIsHalfASpacingOfWaterUnderAFlatSurface) {
