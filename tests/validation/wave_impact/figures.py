@@ -4,7 +4,7 @@ studies run with `mps study`: cases/wave_impact_wall.toml with the six schemes a
 and cases/wave_flume.toml with the six schemes at 2e-3 s and O-PND and P-PND-DF-HG at 2e-4 s (the wave height
 along a long flume). Writes into --out:
   fig2_p1_pnd.png, fig3_p1_pnd_df.png, fig4_p1_pnd_df_hg.png   P1 against time, O- against P-, at both time steps
-  fig5_pressure_field.png                                      the pressure field at t = 6.70 s, O-PND and P-PND-DF-HG
+  fig5_pressure_field_<scheme>_dt<dt>.png                       the pressure field at t = 6.70 s, O-PND and P-PND-DF-HG
   fig6_g1.png                                                  G1 for O-PND, P-PND, P-PND-DF, P-PND-DF-HG
   flume_gauges.png                                             H at the flume's gauges, every scheme
   figures.csv, and the table printed: per scheme and dt the P1 oscillation index, the mean crest-to-trough height at
@@ -176,14 +176,23 @@ fig.tight_layout()
 fig.savefig(os.path.join(args.out, "fig6_g1.png"), dpi=110)
 plt.close(fig)
 # the flume's gauges
-fig, ax = plt.subplots(1, 1, figsize=(7, 4))
+fig, ax = plt.subplots(1, 1, figsize=(10, 4))
 for (s, dt), f in flume.items():
     if f is None:
         continue
     _, fr = v.flume_gauges(*f)
-    ax.plot([x["x"] for x in fr], [x["height"] for x in fr], "o-" if dt == "2e-3" else "s--", label=f"{s}, dt = {dt} s")
+    # a gauge whose counted waves are off the wave maker's period by over 10% counted the surface's jitter or
+    # merged waves, not the waves: its mean H is drawn apart (a cross, not joined), and the legend says so
+    wave = [abs(x["period"] / period - 1) <= 0.1 for x in fr]
+    line, = ax.plot([x["x"] for x, ok in zip(fr, wave) if ok], [x["height"] for x, ok in zip(fr, wave) if ok],
+                    "o-" if dt == "2e-3" else "s--",
+                    label=f"{s}, dt = {dt} s" + ("" if all(wave) else " (x: its counted period off by over 10%)"))
+    if not all(wave):
+        ax.plot([x["x"] for x, ok in zip(fr, wave) if not ok], [x["height"] for x, ok in zip(fr, wave) if not ok],
+                "x", color=line.get_color(), ms=8)
 ax.axhline(height, color="k", ls="--", lw=0.8, label="linear piston theory")
-ax.set_xlabel("x [m] (from the piston)"), ax.set_ylabel("mean wave height H [m]"), ax.legend(fontsize=7)
+ax.set_xlabel("x [m] (from the piston)"), ax.set_ylabel("mean wave height H [m]")
+ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
 ax.set_title("wave flume: the wave height along the flume, l0 = 0.01 m")
 fig.tight_layout()
 fig.savefig(os.path.join(args.out, "flume_gauges.png"), dpi=110)
