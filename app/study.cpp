@@ -1,6 +1,7 @@
 /// `mps study`: one case over several schemes and time steps, compared on one sensor.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -45,6 +46,49 @@ struct Combination {
   std::string scheme, dt, folder_name;
   std::vector<std::string> sets;
 };
+
+/// One row of study.csv: the study's settings it was computed with (sensor, from, window) and its line.
+struct StudyRow {
+  std::string scheme, dt, settings, line;
+};
+
+/// The columns of study.csv (the last three are the settings the statistics were computed with).
+constexpr const char* study_header =
+    "scheme,dt,status,mean,max,oscillation_index,samples,ppe_mean_iterations,ppe_max_iterations,"
+    "mean_surface_particles,mean_gradient_fallbacks,steps,wall_seconds,sensor,from,window";
+
+/// study.csv for a folder that may hold an earlier study's table: its rows are kept, in their order, where
+/// they were computed with the same sensor, from and window and their run folder is still there, the
+/// combinations run now replacing theirs in place and the new ones appended; so that schemes run one at a
+/// time into one folder make one table. A table of another format is replaced whole.
+std::string merged_study_table(const fs::path& folder, const std::string& settings,
+                               const std::vector<StudyRow>& rows) {
+  std::vector<StudyRow> table;
+  std::ifstream in(folder / "study.csv");
+  std::string line;
+  if (in && std::getline(in, line) && line == study_header)
+    while (std::getline(in, line)) {
+      const auto first = line.find(',');
+      const auto second = first == std::string::npos ? first : line.find(',', first + 1);
+      const auto tail = line.rfind(',', line.rfind(',', line.rfind(',') - 1) - 1);  // sensor,from,window
+      if (second == std::string::npos || tail == std::string::npos || tail <= second) continue;
+      StudyRow row{line.substr(0, first), line.substr(first + 1, second - first - 1), line.substr(tail + 1),
+                   line};
+      if (row.settings == settings && fs::exists(folder / (row.scheme + "_dt" + row.dt) / "summary.json"))
+        table.push_back(std::move(row));
+    }
+  for (const auto& row : rows) {
+    auto same = std::find_if(table.begin(), table.end(),
+                             [&](const StudyRow& r) { return r.scheme == row.scheme && r.dt == row.dt; });
+    if (same != table.end())
+      *same = row;
+    else
+      table.push_back(row);
+  }
+  std::string csv = std::string(study_header) + "\n";
+  for (const auto& r : table) csv += r.line + "\n";
+  return csv;
+}
 
 }  // namespace
 
@@ -102,9 +146,8 @@ int study(const fs::path& file, const std::string& out, const RunOptions& option
   const fs::path folder = out.empty() ? fs::path("studies") / case_name : fs::path(out);
   fs::create_directories(folder);
 
-  std::string csv =
-      "scheme,dt,status,mean,max,oscillation_index,samples,ppe_mean_iterations,ppe_max_iterations,"
-      "mean_surface_particles,mean_gradient_fallbacks,steps,wall_seconds\n";
+  const std::string settings = fmt::format("{},{:g},{:g}", study.sensor, from, study.window);
+  std::vector<StudyRow> rows;
   if (!options.quiet)
     fmt::print("study of {} on sensor {}: {} runs; statistics over t >= {:g} s, oscillation window {:g} s\n",
                case_name, study.sensor, combinations.size(), from, study.window);
@@ -124,10 +167,12 @@ int study(const fs::path& file, const std::string& out, const RunOptions& option
     const auto stats = signal_statistics(series.t(), series.v(), from, c.run.time.end, study.window);
     const RunResult& r = s.result;
     failures += r.status != "completed";
-    csv += fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{},{:.4g},{},{:.4g},{:.4g},{},{:.4g}\n",
-                       combination.scheme, combination.dt, r.status, stats.mean, stats.maximum,
-                       stats.oscillation_index, stats.samples, r.mean_iterations, r.max_iterations,
-                       r.mean_surface_particles, r.mean_gradient_fallbacks, r.steps, r.wall_seconds);
+    rows.push_back({combination.scheme, combination.dt, settings,
+                    fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{},{:.4g},{},{:.4g},{:.4g},{},{:.4g},{}",
+                                combination.scheme, combination.dt, r.status, stats.mean, stats.maximum,
+                                stats.oscillation_index, stats.samples, r.mean_iterations, r.max_iterations,
+                                r.mean_surface_particles, r.mean_gradient_fallbacks, r.steps, r.wall_seconds,
+                                settings)});
     if (!options.quiet || r.status != "completed")
       fmt::print(
           "{:<22} {:<10} {:>7} steps {:>8.1f} s   {}: mean {:.6g}  max {:.6g}  oscillation index {:.4g}  PPE "
@@ -135,6 +180,7 @@ int study(const fs::path& file, const std::string& out, const RunOptions& option
           combination.folder_name, r.status, r.steps, r.wall_seconds, study.sensor, stats.mean, stats.maximum,
           stats.oscillation_index, r.mean_iterations, r.status == "completed" ? "" : "  (" + r.reason + ")");
   }
+  const std::string csv = merged_study_table(folder, settings, rows);
   { std::ofstream(folder / "study.csv") << csv; }
   // one plot per time step, drawn by the project's matplotlib script
   const fs::path script = fs::path(MPS_SOURCE_DIR) / "tools" / "python" / "plot_study.py";

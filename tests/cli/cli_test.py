@@ -343,6 +343,21 @@ class CommandLine(unittest.TestCase):
             self.assertIn(key, rows[0])
         self.assertTrue(os.path.exists(os.path.join(out, "study_dt3e-4.png")))
         self.assertEqual(mps_results.read_summary(os.path.join(out, "O-PND_dt1.5e-4"))["steps"], 20)
+        self.assertEqual({r["sensor"] for r in rows}, {"front"})
+
+        # a later study into the same folder keeps the earlier rows: a combination run again replaces its row
+        # in place, a new one is appended; rows computed with another window are dropped, not mixed in
+        def study_rows(*args):
+            r = mps("study", DAM, "--sensor", "front", "--out", out, "--quiet", "--set", "time.end=0.003",
+                    "--set", "output.snapshots=false", *args)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(out, "study.csv")) as f:
+                return [(r["scheme"], r["dt"], r["window"]) for r in csv.DictReader(f)]
+        self.assertEqual(study_rows("--schemes", "P-PND,O-PND", "--dt", "3e-4"),
+                         [("O-PND", "3e-4", "0.2"), ("P-PND-DF-HG", "3e-4", "0.2"), ("O-PND", "1.5e-4", "0.2"),
+                          ("P-PND-DF-HG", "1.5e-4", "0.2"), ("P-PND", "3e-4", "0.2")])
+        self.assertEqual(study_rows("--schemes", "O-PND", "--dt", "3e-4", "--window", "0.001"),
+                         [("O-PND", "3e-4", "0.001")])
 
     def test_study_refuses_bad_input_before_running(self):
         out = os.path.join(self.tmp, "never")
