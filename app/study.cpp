@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "mps/core/parallel.hpp"
+#include "mps/io/series_file.hpp"
 #include "mps/sensors/time_series.hpp"
 #include "run_support.hpp"
 
@@ -47,9 +48,9 @@ struct Combination {
   std::vector<std::string> sets;
 };
 
-/// One row of study.csv: the study's settings it was computed with (sensor, from, window) and its line.
+/// One row of study.csv: its combination and its line.
 struct StudyRow {
-  std::string scheme, dt, settings, line;
+  std::string scheme, dt, line;
 };
 
 /// The columns of study.csv (the last three are the settings the statistics were computed with).
@@ -63,19 +64,18 @@ constexpr const char* study_header =
 /// time into one folder make one table. A table of another format is replaced whole.
 std::string merged_study_table(const fs::path& folder, const std::string& settings,
                                const std::vector<StudyRow>& rows) {
+  const std::size_t columns = io::split_csv_line(study_header).size();
   std::vector<StudyRow> table;
   std::ifstream in(folder / "study.csv");
   std::string line;
   if (in && std::getline(in, line) && line == study_header)
     while (std::getline(in, line)) {
-      const auto first = line.find(',');
-      const auto second = first == std::string::npos ? first : line.find(',', first + 1);
-      const auto tail = line.rfind(',', line.rfind(',', line.rfind(',') - 1) - 1);  // sensor,from,window
-      if (second == std::string::npos || tail == std::string::npos || tail <= second) continue;
-      StudyRow row{line.substr(0, first), line.substr(first + 1, second - first - 1), line.substr(tail + 1),
-                   line};
-      if (row.settings == settings && fs::exists(folder / (row.scheme + "_dt" + row.dt) / "summary.json"))
-        table.push_back(std::move(row));
+      const auto cells = io::split_csv_line(line);
+      if (cells.size() != columns) continue;
+      const auto n = cells.size();
+      if (fmt::format("{},{},{}", cells[n - 3], cells[n - 2], cells[n - 1]) == settings &&
+          fs::exists(folder / (cells[0] + "_dt" + cells[1]) / "summary.json"))
+        table.push_back({cells[0], cells[1], line});
     }
   for (const auto& row : rows) {
     auto same = std::find_if(table.begin(), table.end(),
@@ -167,7 +167,7 @@ int study(const fs::path& file, const std::string& out, const RunOptions& option
     const auto stats = signal_statistics(series.t(), series.v(), from, c.run.time.end, study.window);
     const RunResult& r = s.result;
     failures += r.status != "completed";
-    rows.push_back({combination.scheme, combination.dt, settings,
+    rows.push_back({combination.scheme, combination.dt,
                     fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{},{:.4g},{},{:.4g},{:.4g},{},{:.4g},{}",
                                 combination.scheme, combination.dt, r.status, stats.mean, stats.maximum,
                                 stats.oscillation_index, stats.samples, r.mean_iterations, r.max_iterations,

@@ -8,9 +8,7 @@
 
 namespace mps::io {
 
-namespace {
-
-std::vector<std::string> split(const std::string& line) {
+std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> cells;
   std::size_t at = 0;
   while (true) {
@@ -22,6 +20,8 @@ std::vector<std::string> split(const std::string& line) {
     at = comma + 1;
   }
 }
+
+namespace {
 
 bool parse_number(const std::string& text, Real& value) {
   const char* end = text.data() + text.size();
@@ -46,7 +46,7 @@ Series read_series(const std::filesystem::path& file, const std::string& column,
     ++number;
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
-    const auto cells = split(line);
+    const auto cells = split_csv_line(line);
     if (index < 0) {  // the header
       width = cells.size();
       if (width < 2) {

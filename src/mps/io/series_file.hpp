@@ -16,6 +16,9 @@ struct Series {
   std::string column;        ///< the column's name in the header
 };
 
+/// The cells of one CSV line (no quoting), each without its leading and trailing blanks.
+std::vector<std::string> split_csv_line(const std::string& line);
+
 /// Reads `column` (the second column when empty) of a series file. Returns the reason it cannot, naming the
 /// file and the line, in `error` (and an empty series).
 Series read_series(const std::filesystem::path& file, const std::string& column, std::string& error);
