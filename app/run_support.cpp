@@ -337,9 +337,14 @@ void print_case_facts(const Case& c) {
             ? fmt::format(" (angle amplitude {:.3g} deg)", w.angle_amplitude * 180 / std::numbers::pi)
             : fmt::format(" (amplitude {:.4g} m)", w.stroke / 2),
         w.kh, w.wavelength, w.group_velocity, w.height, w.height / w.wavelength, w.height / w.depth,
-        first.empty()
-            ? first
-            : first + " (motion.start = \"forward\" or \"backward\" turns it; docs/case-format.md)");
+        (first.empty()
+             ? first
+             : first + " (motion.start = \"forward\" or \"backward\" turns it; docs/case-format.md)") +
+            (w.absorption ? fmt::format("; it absorbs the waves that come back to it (active absorption: "
+                                        "the elevation read {:.3g} m in front of it, where its near field is "
+                                        "{:.2g} of its wave's amplitude)",
+                                        w.absorption_gauge, w.absorption_near_field)
+                          : std::string()));
   }
   for (const auto& b : c.bodies) {
     fmt::print(

@@ -58,6 +58,11 @@ mps_validation(schemes_quick schemes ci 900 --quick)
 mps_validation(wave_loads_quick wave_loads ci 900 --quick)
 mps_validation(wave_loads wave_loads long 5400)
 mps_validation(absorption absorption long 3600)
+# active absorption at the piston: the wall case's piston reflection coefficient without and with it (issue 28)
+add_test(NAME validation.absorption_active
+         COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validation/absorption/active.py --mps $<TARGET_FILE:mps>
+                 --out ${PROJECT_BINARY_DIR}/validation/absorption_active)
+set_tests_properties(validation.absorption_active PROPERTIES LABELS "validation;long" TIMEOUT 3600 PROCESSORS 2)
 # the floating box's free roll decay: period, restoring coefficient, damping and its shares (issue 27)
 add_test(NAME validation.roll_decay
          COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validation/floating_box/roll_decay.py --mps $<TARGET_FILE:mps>

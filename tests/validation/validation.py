@@ -236,6 +236,26 @@ def waves_between(t, eta, period, hysteresis, start, end):
     return [w for w in waves(t, eta, period, hysteresis) if w[0] >= start and w[1] <= end]
 
 
+def two_gauge(t, eta1, eta2, period, spacing, k, start, end):
+    """The complex amplitudes (a_I, a_R, periods) of the waves at the frequency 1 / period running towards +x
+    and towards -x at the first of two gauges `spacing` apart along +x, by Goda & Suzuki's (1976) two-gauge
+    method over the whole periods of [start, end): B_1, B_2 the records' complex Fourier amplitudes (against
+    exp(-i omega t), so that amplitudes from different windows compare in phase), a_I = (B_1 e^{ik d} - B_2) /
+    (2 i sin kd), a_R = (B_2 - B_1 e^{-ik d}) / (2 i sin kd)."""
+    import cmath
+    import math
+    import numpy as np
+    ok = np.isfinite(eta1) & np.isfinite(eta2)
+    n = int((end - start) // period)  # whole periods
+    w = ok & (t >= start) & (t < start + n * period)
+    omega = 2 * math.pi / period
+    phase = np.exp(-1j * omega * t[w])
+    b1 = 2 * np.mean((eta1[w] - eta1[w].mean()) * phase)
+    b2 = 2 * np.mean((eta2[w] - eta2[w].mean()) * phase)
+    s = 2j * math.sin(k * spacing)
+    return (b1 * cmath.exp(1j * k * spacing) - b2) / s, (b2 - b1 * cmath.exp(-1j * k * spacing)) / s, n
+
+
 def flume_gauges(case, summary, sensors, hysteresis_fraction=0.05):
     """The regular waves at each water_level gauge of a flume whose first wave maker has a period: the waves that
     lie between one period after the wave group's front reaches the gauge (x / c_g) and the return of the beach's

@@ -2,6 +2,7 @@
 /// Linear (Airy) waves and the transfer functions of piston and flap wave makers (Dean & Dalrymple 1991,
 /// "Water wave mechanics for engineers and scientists", ch. 6): what a wave maker of a given stroke makes,
 /// and the stroke that makes a wave of a given height.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -43,6 +44,31 @@ inline Real flap_height_per_stroke(Real k, Real depth, Real hinge_height) {
   const Real kh = k * depth;
   return 4 * std::sinh(kh) / (std::sinh(2 * kh) + 2 * kh) *
          (std::sinh(kh) + (std::cosh(k * hinge_height) - std::cosh(kh)) / (k * (depth - hinge_height)));
+}
+
+/// The near field of a piston wave maker (Dean & Dalrymple 1991, section 6.2): besides the progressive wave,
+/// a paddle displaced by s(t) = (S / 2) sin(omega t) into water of depth h raises the surface by N(x) s(t) at
+/// a distance x in front of it, the sum of the evanescent modes
+///   N(x) = sum_n 4 sin^2(k_n h) / (2 k_n h + sin 2 k_n h) exp(-k_n x),
+/// k_n (n = 1, 2, ...) the roots of omega^2 = -g k_n tan(k_n h) in ((n - 1/2) pi, n pi) / h; in phase with
+/// the displacement (the progressive wave is in phase with the velocity). Summed until a mode adds less than
+/// 1e-12 (N(0) converges as the terms fall as 1 / n^3).
+inline Real piston_near_field(Real omega, Real depth, Real g, Real x) {
+  const Real q = omega * omega * depth / g;  // k_n h tan(k_n h) = -q
+  Real sum = 0;
+  for (int n = 1; n <= 100000; ++n) {
+    const Real pi = std::numbers::pi;
+    Real lo = (n - 0.5) * pi, hi = n * pi;  // y tan y + q < 0 just above lo, > 0 at hi
+    for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it) {
+      const Real mid = 0.5 * (lo + hi);
+      (mid * std::tan(mid) + q < 0 ? lo : hi) = mid;
+    }
+    const Real y = 0.5 * (lo + hi), sy = std::sin(y);
+    const Real term = 4 * sy * sy / (2 * y + std::sin(2 * y)) * std::exp(-y * x / depth);
+    sum += term;
+    if (term < 1e-12 * std::max<Real>(sum, 1e-300)) break;
+  }
+  return sum;
 }
 
 /// A regular linear wave of period T in water of depth h.

@@ -34,8 +34,11 @@ struct WaveMakerFacts {
   Real stroke = 0;           ///< S: twice the amplitude of the displacement at the still-water level [m]
   Real angle_amplitude = 0;  ///< a flap's [rad]
   Real kh = 0, wavelength = 0, group_velocity = 0;
-  Real height = 0;         ///< the wave height linear theory expects [m]
-  std::string first_move;  ///< "into the water" or "away from the water" (its first motion)
+  Real height = 0;                 ///< the wave height linear theory expects [m]
+  std::string first_move;          ///< "into the water" or "away from the water" (its first motion)
+  bool absorption = false;         ///< the paddle absorbs the waves that come back to it
+  Real absorption_gauge = 0;       ///< how far in front of the paddle it reads the elevation [m]
+  Real absorption_near_field = 0;  ///< the near field's amplitude there over the progressive wave's [-]
 };
 
 /// What `mps check` says of a floating body.

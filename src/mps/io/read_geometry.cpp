@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -173,6 +174,44 @@ void read_motion(TableReader m, Case& c, Wall<2>& wall, std::size_t k) {
       if (law == Law::wave) m.number("height", std::nullopt, positive);
       if (law == Law::sine) m.number("amplitude", std::nullopt, positive);
       if (!(g > 0)) m.problem("law", "needs gravity (the linear theory of the wave maker)");
+    }
+  }
+  // active absorption at a piston (wall_motion.hpp, Absorption): its paddle corrected by the elevation in
+  // front of it against the one its own wave has there by linear theory
+  const bool absorbs = m.boolean("absorption", false);
+  const Real gauge = m.number("absorption_gauge", 2 * l0, positive);
+  const Real period_or_1 = facts.period > 0 ? facts.period : 1.0;
+  const Real drift = m.number("absorption_drift", 10 * period_or_1, positive);
+  const Real filter = m.number("absorption_filter", period_or_1 / 20, positive);
+  const Real window = m.number("absorption_window", 2 * period_or_1, positive);
+  const Real from = m.number("absorption_start", period_or_1, non_negative);
+  if (absorbs) {
+    if (rotation || law == Law::series)
+      m.problem("absorption",
+                "active absorption is for a piston (type = \"translation\") moved by law = "
+                "\"sine\" or \"wave\"");
+    else if (facts.stroke > 0 && motion.law.omega > 0 && wall.points.size() >= 2) {
+      const LinearWave wave(facts.period, facts.depth, g);
+      auto a = std::make_shared<Absorption>();
+      a->progressive = facts.height / (facts.stroke * motion.law.omega);
+      a->near_field = piston_near_field(motion.law.omega, facts.depth, g, gauge);
+      a->delay = gauge / wave.celerity();
+      a->filter_time = filter;
+      a->drift_time = drift;
+      a->window = window;
+      a->start = from;
+      const Vec<2> t = (wall.points[1] - wall.points[0]).normalized();
+      const Vec<2> into = wall.solid_on_right ? Vec<2>(-t[1], t[0]) : Vec<2>(t[1], -t[0]);
+      a->into_water = motion.direction.dot(into) >= 0 ? 1 : -1;
+      Real x = 0;
+      for (const auto& point : wall.points) x += point[0];
+      a->gauge_x = x / static_cast<Real>(wall.points.size()) + gauge * into[0];
+      a->level = lowest + facts.depth;
+      a->half_width = l0;
+      motion.law.absorption = a;
+      facts.absorption = true;
+      facts.absorption_gauge = gauge;
+      facts.absorption_near_field = a->near_field * facts.stroke / facts.height;
     }
   }
   m.finish();

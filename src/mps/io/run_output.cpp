@@ -238,7 +238,10 @@ void write_summary(const std::filesystem::path& path, const RunSummary& s) {
                                       {"wavelength", w.wavelength},
                                       {"group_velocity", w.group_velocity},
                                       {"height", w.height},
-                                      {"first_move", w.first_move}});
+                                      {"first_move", w.first_move},
+                                      {"absorption", w.absorption},
+                                      {"absorption_gauge", w.absorption_gauge},
+                                      {"absorption_near_field", w.absorption_near_field}});
   toml::array sensors;
   for (const auto& f : s.sensors)
     sensors.push_back(toml::table{{"name", f.name},

@@ -18,6 +18,7 @@
 #include "mps/boundary/wall.hpp"
 #include "mps/core/parallel.hpp"
 #include "mps/core/particle_set.hpp"
+#include "mps/sensors/surface_elevation.hpp"
 
 namespace mps {
 
@@ -443,18 +444,8 @@ Real measure(const Sensor<Dim>& sensor, const ParticleSet<Dim>& p, Real l0, Real
           },
           [&](const WaterLevelGauge<Dim>& gauge) -> Real {
             std::vector<Real> heights;
-            for (Index i = 0; i < n; ++i) {
-              if (p.kind[i] != ParticleKind::fluid) continue;
-              Real d2 = 0;
-              for (int d = 0; d < Dim - 1; ++d) d2 += std::pow(p.position[i][d] - gauge.position[d], 2);
-              if (d2 <= gauge.half_width * gauge.half_width) heights.push_back(p.position[i][Dim - 1]);
-            }
-            if (heights.empty()) return std::numeric_limits<Real>::quiet_NaN();
-            std::sort(heights.begin(), heights.end());
-            Real top = heights.front();
-            for (std::size_t k = 1; k < heights.size() && heights[k] - top <= gauge.max_gap; ++k)
-              top = heights[k];
-            return top + l0 / 2 - gauge.datum;
+            return surface_height(p, gauge.position, gauge.half_width, gauge.max_gap, l0, heights) -
+                   gauge.datum;
           },
           [&](const FrontSensor<Dim>& front) -> Real {
             const Real lead = parallel_max<Real>(n, std::numeric_limits<Real>::lowest(), [&](Index i) {

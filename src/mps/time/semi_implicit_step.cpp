@@ -57,6 +57,7 @@ void SemiImplicitStep<Dim>::save_state(StateWriter& w) const {
   search_.save_state(w);
   solver_->save_state(w);
   bodies_.save_state(w);
+  moving_walls_.save_state(w);
 }
 
 template <int Dim>
@@ -64,6 +65,7 @@ void SemiImplicitStep<Dim>::load_state(StateReader& r, const ParticleSet<Dim>& p
   search_.load_state(r, p);
   solver_->load_state(r);
   bodies_.load_state(r);
+  moving_walls_.load_state(r);
 }
 
 template <int Dim>
@@ -90,6 +92,8 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
   // (docs/validation.md: with collisions only after the correction, the divergence-free terms stopped
   // colliding pairs by an impulsive pressure that overshoots, and O-PND-DF and O-PND-DF-HG threw particles
   // out of the dam break)
+  moving_walls_.absorb(p, forcing.time, settings_.dt,
+                       settings_.spacing);  // an absorbing paddle's correction (none otherwise)
   moving_walls_.place(p, forcing.time + settings_.dt);
   bodies_.predict(p, settings_.dt);
   predict(p, forcing);

@@ -1,5 +1,8 @@
 // Wave makers: linear theory against docs/method.md section 7's formulas, motion laws, rigid motions and the
 // moving walls.
+#include <memory>
+#include <numbers>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -141,6 +144,116 @@ TEST(MovingWalls, ThePistonsParticlesMoveByIdWhateverTheOrder) {
   EXPECT_DOUBLE_EQ(p.position[by_id(0)][0], 0.5);  // and the fluid is not the wall's
   moving.place(p, 0.0);
   EXPECT_NEAR(p.velocity[by_id(1)][0], -0.05 * m.law.omega, 1e-15);
+}
+
+// The piston's near field (wave_theory.hpp): against its value computed independently (scipy's brentq for the
+// roots, summed in Python) for the wall case's wave (T = 1.3 s, h = 0.3 m, kh = 0.960), falling away from the
+// paddle; and against the continuity of the volume the paddle pushes, (S / 2) h sin(omega t) = the
+// progressive wave's (H / 2) sin(omega t) / k (its integral over x in Abel's sense) plus the near field's: so
+// H / S / (kh) + (1 / h) int_0^inf N(x) dx = 1, a relation between the transfer function and the modes that
+// neither formula uses.
+TEST(WaveTheory, ThePistonsNearFieldHoldsTheVolumeThePaddlePushes) {
+  const Real h = 0.3, omega = 2 * std::numbers::pi / 1.3;
+  EXPECT_NEAR(piston_near_field(omega, h, g, 0.0), 0.049841728445028, 1e-9);
+  EXPECT_NEAR(piston_near_field(omega, h, g, 0.02), 0.039333986822962, 1e-12);
+  EXPECT_NEAR(piston_near_field(omega, h, g, 0.3), 0.002368861445841, 1e-12);
+  for (const Real kh_target : {0.3, 1.0, 2.5}) {
+    const Real k = kh_target / h, w = std::sqrt(g * k * std::tanh(k * h));
+    // x = h u^2 (the near field's slope is steep at the paddle), Simpson's rule over u in [0, 6]
+    const int n = 2000;
+    const Real du = 6.0 / n;
+    Real integral = 0;
+    for (int i = 0; i <= n; ++i) {
+      const Real u = i * du, weight = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+      integral += weight * piston_near_field(w, h, g, h * u * u) * 2 * h * u;
+    }
+    integral *= du / 3;
+    EXPECT_NEAR(piston_height_per_stroke(kh_target) / kh_target + integral / h, 1.0, 1e-6) << kh_target;
+  }
+}
+
+// Active absorption: the gauge reading the paddle's own wave (its progressive part at the delay, its near
+// field) leaves the motion alone; an excess (a wave coming back) passes the low-pass filter and moves the
+// paddle back at the excess over G_p; the correction is a history (interpolated between the steps, carried on
+// at the last rate beyond them), the drift term pulls it back, and a copy of the motion shares it.
+TEST(ActiveAbsorption, ThePaddleGivesWayToTheWaveThatComesBack) {
+  auto a = std::make_shared<Absorption>();
+  a->progressive = 0.19;
+  a->near_field = 0.04;
+  a->delay = 0.0125;
+  a->filter_time = 1.3 / 20;
+  a->drift_time = 13.0;
+  a->window = 2.6;
+  MotionLaw law;
+  law.amplitude = 0.05;
+  law.omega = 2 * std::numbers::pi / 1.3;
+  law.absorption = a;
+  const MotionLaw copy = law;
+  const Real dt = 2e-3;
+  // the target: nothing of the progressive wave before its delay, the near field at once
+  EXPECT_EQ(a->target(law, 0.01), 0.04 * law.base_value(0.01));
+  EXPECT_NEAR(a->target(law, 0.5), 0.19 * law.base_rate(0.5 - 0.0125) + 0.04 * law.base_value(0.5), 1e-16);
+  // the paddle's own wave: no correction
+  for (Real t = 0; t < 0.1; t += dt) a->advance(law, t, dt, a->target(law, t));
+  EXPECT_EQ(a->corrections.back(), 0.0);
+  EXPECT_EQ(law.value(0.05), law.base_value(0.05));
+  // a wave of 0.01 m over it: the error less its running mean (the window's N samples) rises through the
+  // filter by (1 - exp(-dt / tau_f)), and the paddle moves back at the filtered error over G_p (along
+  // -direction, the water on +direction)
+  const Real t = a->times.back();
+  a->advance(law, t, dt, a->target(law, t) + 0.01);
+  const auto samples = static_cast<Real>(a->recent_errors.size());
+  const Real e = (1 - std::exp(-dt / a->filter_time)) * 0.01 * (1 - 1 / samples);
+  EXPECT_GT(samples, 40);
+  EXPECT_NEAR(a->error, e, 1e-16);
+  EXPECT_NEAR(a->velocity, -e / 0.19, 1e-15);
+  EXPECT_NEAR(law.value(t + dt), law.base_value(t + dt) - dt * e / 0.19, 1e-15);
+  EXPECT_EQ(copy.value(t + dt), law.value(t + dt));  // the copy shares the correction
+  EXPECT_NEAR(law.value(t + dt / 2), law.base_value(t + dt / 2) - dt / 2 * e / 0.19, 1e-15);
+  EXPECT_NEAR(law.rate(t + dt / 2), law.base_rate(t + dt / 2) - e / 0.19, 1e-12);
+  // beyond the history: the last rate carried on
+  EXPECT_NEAR(a->correction_at(t + 3 * dt), -3 * dt * e / 0.19, 1e-15);
+  // an offset held over the window is no wave: the error falls back to nothing
+  Real s = t + dt;
+  for (; s < t + a->window + 10 * a->filter_time; s += dt) a->advance(law, s, dt, a->target(law, s) + 0.01);
+  EXPECT_NEAR(a->error, 0, 1e-5);
+  // a wave at the paddle's frequency passes, lagged and lowered only by the filter (1 / sqrt(1 + (w
+  // tau_f)^2))
+  Real largest = 0;
+  const Real from = s;
+  for (; s < from + 3 * a->window; s += dt) {
+    a->advance(law, s, dt, a->target(law, s) + 0.01 * std::sin(law.omega * s));
+    if (s > from + 2 * a->window) largest = std::max(largest, std::abs(a->error));
+  }
+  EXPECT_NEAR(largest, 0.01 / std::hypot(1.0, law.omega * a->filter_time), 2e-4);
+  // the drift term: with no error left, the correction decays at 1 / tau_d
+  a->error = 0;
+  a->recent_times.clear(), a->recent_errors.clear();
+  s = a->times.back();
+  const Real c = a->correction_at(s);
+  a->advance(law, s, dt, a->target(law, s));
+  EXPECT_NEAR(a->velocity, -c / 13.0, 1e-15);
+  // a second step from an earlier time (a resumed run) replaces the history after it
+  const std::size_t steps = a->times.size();
+  a->advance(law, t, dt, a->target(law, t));
+  EXPECT_LT(a->times.size(), steps);
+  EXPECT_EQ(a->times.back(), t + dt);
+  // facing the other way (the direction points away from the water), the correction turns
+  Absorption b = *a;
+  b.times = {0};
+  b.corrections = {0};
+  b.error = 0;
+  b.recent_times.clear(), b.recent_errors.clear();
+  b.into_water = -1;
+  b.advance(law, 0.0, dt, b.target(law, 0.0));
+  b.advance(law, dt, dt, b.target(law, dt) + 0.01);  // two samples: the error less half of it
+  EXPECT_NEAR(b.velocity, (1 - std::exp(-dt / b.filter_time)) * 0.005 / 0.19, 1e-15);
+  // before its start the gauge is not read
+  Absorption later = b;
+  later.times = {0}, later.corrections = {0}, later.velocity = 0, later.start = 1.0;
+  for (Real s2 = 0; s2 < 0.5; s2 += dt) later.advance(law, s2, dt, later.target(law, s2) + 0.01);
+  EXPECT_EQ(later.velocity, 0.0);
+  EXPECT_EQ(later.corrections.back(), 0.0);
 }
 
 }  // namespace

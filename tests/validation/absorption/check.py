@@ -8,7 +8,6 @@ of the window, a_I = (B_1 e^{ik d} - B_2) / (2 i sin kd) and a_R = (B_2 - B_1 e^
 from when the beach's reflection of the wave front reaches the gauges ((2 x_s - x) / c_g) plus a period to when the
 piston's reflection of it would ((2 x_s + x) / c_g), or the end. The zone must lower K_r and keep the incident wave
 (a_I within 5% of the run without it)."""
-import cmath
 import math
 import os
 import sys
@@ -36,21 +35,6 @@ with open(case, "w") as f:
 ZONE = 'damping_zone=[{name = "beach", start = [8.0, 0.0], end = [10.5, 0.0]}]'
 
 
-def two_gauge(t, eta1, eta2, period, spacing, k, start, end):
-    """Incident and reflected amplitudes at the wave's frequency (Goda & Suzuki 1976)."""
-    ok = np.isfinite(eta1) & np.isfinite(eta2)
-    n = int((end - start) // period)  # whole periods
-    w = ok & (t >= start) & (t < start + n * period)
-    omega = 2 * math.pi / period
-    phase = np.exp(-1j * omega * t[w])
-    b1 = 2 * np.mean((eta1[w] - eta1[w].mean()) * phase)
-    b2 = 2 * np.mean((eta2[w] - eta2[w].mean()) * phase)
-    s = 2j * math.sin(k * spacing)
-    a_i = (b1 * cmath.exp(1j * k * spacing) - b2) / s
-    a_r = (b2 - b1 * cmath.exp(-1j * k * spacing)) / s
-    return abs(a_i), abs(a_r), n
-
-
 c = v.Checks("passive absorption: the piston flume's reflection coefficient without and with a damping zone")
 results = {}
 for name, sets in (("no_zone", []), ("zone", [ZONE])):
@@ -62,7 +46,8 @@ for name, sets in (("no_zone", []), ("zone", [ZONE])):
     shore, x = 11.0, 6.0
     start = (2 * shore - x) / cg + period
     end = min((2 * shore + x) / cg, summary["simulated_time"])
-    a_i, a_r, n = two_gauge(d["t"], d["WG6"], d["WG6.5"], period, 0.5, k, start, end)
+    a_i, a_r, n = v.two_gauge(d["t"], d["WG6"], d["WG6.5"], period, 0.5, k, start, end)
+    a_i, a_r = abs(a_i), abs(a_r)
     results[name] = (a_i, a_r)
     c.check(f"{name}: completed, nothing lost", f"{summary['status']}, {summary['particles_lost']} lost",
             summary["status"] == "completed" and summary["particles_lost"] == 0, "completed, 0 lost")

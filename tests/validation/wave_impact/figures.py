@@ -18,7 +18,8 @@ docs/validation.md shows, under the same names; with --quick only when --images 
 It then checks what the paper says: the O- schemes' P1 oscillation grows when dt is cut, the P- schemes' does not
 (at most x2); P-PND-DF-HG keeps the flume's wave (H(WG6) / H(WG2) at least that of every scheme without the
 corrected gradient). Hours on 2 cores; --quick
-runs only dt = 2e-3 s (a smoke test), --reuse analyses existing study folders."""
+runs only dt = 2e-3 s (a smoke test), --reuse analyses existing study folders, --keep runs only what has not
+completed there."""
 import csv
 import os
 import subprocess
@@ -38,6 +39,8 @@ p.add_argument("--out", required=True)
 p.add_argument("--threads", default="", help="threads of each run (default: mps's choice)")
 p.add_argument("--quick", action="store_true", help="dt = 2e-3 s only")
 p.add_argument("--reuse", action="store_true")
+p.add_argument("--keep", action="store_true", help="keep the runs in --out that completed and run only the others "
+               "(an interrupted study goes on where it stopped)")
 p.add_argument("--images", metavar="DIR", help="where the plots also go under the names docs/validation.md uses "
                "(default: docs/images; none with --quick unless given)")
 p.add_argument("--no-images", action="store_true", help="write the plots into --out only")
@@ -49,13 +52,26 @@ DTS = ["2e-3"] if args.quick else ["2e-3", "2e-4"]
 WALL, FLUME = os.path.join(args.out, "wave_impact_wall"), os.path.join(args.out, "wave_flume")
 
 
+def completed(folder):
+    try:
+        return v.mps_results.read_summary(folder)["status"] == "completed"
+    except (OSError, KeyError, ValueError):
+        return False
+
+
 def study(case, folder, schemes, dts, sensor, extra=()):
     if args.reuse:
         return
-    cmd = [args.mps, "study", os.path.join(v.ROOT, case), "--schemes", ",".join(schemes), "--dt", ",".join(dts),
-           "--sensor", sensor, "--out", folder, "--overwrite", *v.thread_args(args), "--quiet", *extra]
-    print("running:", " ".join(cmd), flush=True)
-    subprocess.run(cmd)
+    for dt in dts:
+        todo = [s for s in schemes if not (args.keep and completed(os.path.join(folder, f"{s}_dt{dt}")))]
+        if len(todo) < len(schemes):
+            print(f"kept (completed): {', '.join(f'{s}_dt{dt}' for s in schemes if s not in todo) or '-'}", flush=True)
+        if not todo:
+            continue
+        cmd = [args.mps, "study", os.path.join(v.ROOT, case), "--schemes", ",".join(todo), "--dt", dt,
+               "--sensor", sensor, "--out", folder, "--overwrite", *v.thread_args(args), "--quiet", *extra]
+        print("running:", " ".join(cmd), flush=True)
+        subprocess.run(cmd)
 
 
 study("cases/wave_impact_wall.toml", WALL, SCHEMES, DTS, "P1")
