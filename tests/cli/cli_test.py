@@ -769,6 +769,32 @@ height = 0.1
         self.assertIn("resuming    floating_box from step 80 ", r.stdout)
         self.assert_same_outputs(reference, out)
 
+    def test_an_absorbing_piston_resumes_to_the_same_bits(self):
+        # the active absorption's history, its filtered error and its running mean go on from the checkpoint
+        motion = ('type = "translation"\nlaw = "sine"\namplitude = 0.02\nperiod = 0.8\nabsorption = true\n'
+                  'absorption_start = 0.05')
+        case = self.piston_case(motion, end="0.36", back="-0.3")
+        reference = os.path.join(self.tmp, "absorbing")
+        r = mps("run", case, "--out", reference, "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(mps_results.read_summary(reference)["wave_makers"][0]["absorption"])
+        out = os.path.join(self.tmp, "absorbing_killed")
+        run = subprocess.Popen([MPS, "run", case, "--out", out, "--quiet", "--checkpoint-every", "0.12"])
+        self.wait_for(run, lambda: os.path.exists(os.path.join(out, "checkpoint.previous.mps")), "two checkpoints")
+        run.kill()
+        run.wait()
+        r = mps("resume", out, "--threads", "1")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assert_same_outputs(reference, out)
+
+    def test_absorption_is_for_a_piston_moved_by_a_sine_or_a_wave(self):
+        with open(os.path.join(self.tmp, "stroke.csv"), "w") as f:
+            f.write("t,x\n0,0\n1,0.01\n")
+        case = self.piston_case('type = "translation"\nlaw = "series"\nfile = "stroke.csv"\nabsorption = true')
+        r = mps("check", case)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("geometry.wall[1].motion.absorption: active absorption is for a piston", r.stderr)
+
     def test_ctrl_c_and_sigterm_stop_after_a_checkpoint_and_the_run_resumes(self):
         reference = self.reference_run()
         for sig in (signal.SIGINT, signal.SIGTERM):
