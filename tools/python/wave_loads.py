@@ -278,6 +278,19 @@ def main():
     return 0
 
 
+def settings_note(results):
+    """The settings of the runs plotted, as mps_plots states them (one run: its scheme, dt, l0, its source term's
+    coefficient and the surface condition; several: what they share, with dt when they share it)."""
+    import mps_plots
+    summaries = [r[1]["summary"] for r in results]
+    several = len({x.get("scheme") for x in summaries}) > 1
+    note = mps_plots.settings_line(summaries[0], every_scheme=several)
+    dts = {x.get("settings", {}).get("time", {}).get("dt") for x in summaries}
+    if several and len(dts) == 1 and None not in dts:
+        note = f"dt = {dts.pop():g} s, " + note
+    return note
+
+
 def plots(out, results, cutoff):
     import matplotlib
     matplotlib.use("Agg")
@@ -301,7 +314,7 @@ def plots(out, results, cutoff):
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
     case = first["summary"].get("case", "")
     fig.suptitle(f"{case}: wave force and moment on '{first['wall']}' per unit width, low-passed at {cutoff:g} Hz "
-                 f"(peaks marked)", fontsize=10)
+                 f"(peaks marked)\n{settings_note(results)}", fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "loads.png"), dpi=110)
     plt.close(fig)
@@ -328,7 +341,9 @@ def plots(out, results, cutoff):
                 label="Sainflou, crest at the wall")
     ax.set_xlabel("pressure [Pa]")
     ax.set_ylabel("height above the wall's foot [m]")
-    ax.set_title(f"{first['summary'].get('case', '')}: the pressure on '{first['wall']}' at peak force", fontsize=10)
+    import textwrap
+    ax.set_title(f"{first['summary'].get('case', '')}: the pressure on '{first['wall']}' at peak force\n" +
+                 textwrap.fill(settings_note(results), 75), fontsize=9)
     ax.grid(True, lw=0.3, color="0.85")
     ax.legend(fontsize=7)
     fig.tight_layout()

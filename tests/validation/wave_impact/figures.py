@@ -242,6 +242,41 @@ fig.savefig(os.path.join(args.out, "wave_flume_schemes.png"), dpi=110)
 plt.close(fig)
 v.publish(images, os.path.join(args.out, "wave_flume_schemes.png"), "wave_flume_schemes.png")
 
+# the wall loads per wave (issue 28; tools/loads, tools/python/wave_loads.py): the six schemes at 2e-3 s, the waves
+# between two periods after the wave front reaches the wall and the return of the piston's reflection (or the end)
+import wave_loads as wl  # noqa: E402  (tools/python is on the path through validation)
+
+x_wall = 4.5
+loads, load_rows = [], []
+for s in SCHEMES:
+    if wall.get((s, "2e-3")) is None:
+        continue
+    folder = os.path.join(WALL, f"{s}_dt2e-3")
+    summary = wall[(s, "2e-3")][1]
+    start = x_wall / theory["group_velocity"] + 2 * period
+    end = min(3 * x_wall / theory["group_velocity"], summary["simulated_time"])
+    facts, d, hydrostatic, lrows, stats = wl.analyse(folder, start=start, end=end)
+    wl.write_tables(folder, os.path.join(args.out, "wave_loads", f"{s}_dt2e-3"), facts, hydrostatic, lrows, stats,
+                    10.0, [start, end])
+    loads.append((folder, facts, d, hydrostatic, lrows, stats))
+    load_rows.append((s, start, end, lrows, stats))
+if loads:
+    wl.plots(os.path.join(args.out, "wave_loads"), loads, 10.0)
+    v.publish(images, os.path.join(args.out, "wave_loads", "loads.png"), "wave_loads_schemes.png")
+    v.publish(images, os.path.join(args.out, "wave_loads", "profile.png"), "wave_loads_profile_schemes.png")
+    print("\nwall loads per wave, dt = 2e-3 s (tables in " + os.path.join(args.out, "wave_loads") + "):")
+    print("| scheme | window [s] | waves | peak force raw / low-passed [N/m] | impulse [N s/m] | resultant height [m] "
+          "| P1 peak raw / low-passed [Pa] |")
+    print("|---|---|---|---|---|---|---|")
+
+    def ms(stats, key, f=".1f"):
+        x = stats.get(key)
+        return f"{x['mean']:{f}} +/- {x['std']:{f}}" if x else "-"
+    for s, start, end, lrows, stats in load_rows:
+        print(f"| {s} | [{start:.2f}, {end:.2f}] | {len(lrows)} | {ms(stats, 'peak_force_raw')} / "
+              f"{ms(stats, 'peak_force')} | {ms(stats, 'impulse', '.2f')} | {ms(stats, 'resultant_height', '.3f')} | "
+              f"{ms(stats, 'peak_P1_raw', '.0f')} / {ms(stats, 'peak_P1', '.0f')} |")
+
 c = v.Checks("the paper's findings on the wave-impact case")
 by = {(r["scheme"], r["dt"]): r for r in rows}
 if not args.quick:
