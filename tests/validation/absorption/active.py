@@ -88,17 +88,21 @@ fig, axes = plt.subplots(2, 1, figsize=(11, 7), sharex=True)
 for name, style in (("reflecting", "tab:gray"), ("absorbing", "tab:blue")):
     d = results[name]["d"]
     axes[0].plot(d["t"], d["G1"], color=style, lw=0.8, label=f"{name} piston")
-    axes[1].plot(d["t"], d["Fx_wall"], color=style, lw=0.6, label=f"{name} piston")
+    axes[1].plot(d["t"], wave_loads.lowpass(d["t"], d["Fx_wall"], 10.0), color=style, lw=0.8,
+                 label=f"{name} piston")
 for ax in axes:
-    for t0, label in ((6.4, "standing wave"), (10.0, "piston's reflection back at the wall")):
+    for t0, label in ((6.4, "the standing wave set up"), (10.0, "the piston's reflection back at the wall")):
         ax.axvline(t0, color="k", ls=":", lw=0.8)
-    ax.legend(loc="upper left")
+        ax.text(t0, 1.0, " " + label, transform=ax.get_xaxis_transform(), fontsize=7, va="top")
+    ax.legend(loc="lower right", fontsize=8)
     ax.grid(alpha=0.3)
 axes[0].set_ylabel("G1 elevation [m]")
-axes[1].set_ylabel("wall force Fx [N/m]")
+axes[1].set_ylabel("wall force Fx, low-passed at 10 Hz [N/m]")
 axes[1].set_xlabel("t [s]")
-fig.suptitle(f"wave_impact_wall, P-PND-DF-HG, 20 s: active absorption at the piston; K_p {r0['kp']:.2f} -> "
-             f"{r1['kp']:.2f}", fontsize=11)
+import mps_plots  # noqa: E402
+fig.suptitle(f"wave_impact_wall, 20 s, {mps_plots.settings_line(v.mps_results.read_summary(os.path.join(root, 'absorbing')))}"
+             f"\nactive absorption at the piston: its reflection coefficient K_p {r0['kp']:.2f} without, "
+             f"{r1['kp']:.2f} with", fontsize=10)
 fig.tight_layout()
 path = os.path.join(root, "absorption_active.png")
 fig.savefig(path, dpi=110)
