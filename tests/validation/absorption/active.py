@@ -14,6 +14,9 @@ that absorbs all. Also the loads per wave at the wall (tools/python/wave_loads.p
 ([6.4, 10] s, before the piston's reflection is back at the wall) and over [12, 20] s, and the number of waves at the
 wall from 6.4 s whose peak force is within 10% of the clean window's mean (in a row from the first, and in all).
 
+The absorbing run's loads over its clean waves ([12, 20] s) are reported against linear standing-wave theory and
+Sainflou's, with H_i the measured amplitude towards the wall doubled.
+
 Checks: nothing lost in either run; the paddle's own wave kept (|a_G| with absorption within 5% of the run
 without); K_p with absorption at most 0.25 and at most half of the run without."""
 import math
@@ -78,6 +81,34 @@ for name, sets in (("reflecting", []), ("absorbing", ["geometry.wall[2].motion.a
     c.report(f"{name}: waves at the wall from 6.4 s within 10% of the clean standing wave's peak force, one after "
              "the other from the first, and in all", f"{kept}, {within} of {len(after)}")
 r0, r1 = results["reflecting"], results["absorbing"]
+# the loads of the absorbing run's clean waves against standing-wave theory, the incident height measured (twice
+# the two-gauge amplitude of the wave running towards the wall over window B)
+facts, _, hydrostatic, rows, stats = wave_loads.analyse(os.path.join(root, "absorbing"), start=12.0, end=END)
+if rows:
+    rho, g, h, T = facts["rho"], facts["g"], facts["depth"], facts["period"]
+    H = 2 * abs(r1["aw"])
+    lin_f = wave_loads.linear_standing_force(H, h, T, rho, g)
+    sf = wave_loads.sainflou(H, h, T, rho, g)
+    crest, trough = stats["peak_dynamic_force"]["mean"], stats["trough_dynamic_force"]["mean"]
+    low = min(facts["probes"], key=lambda n: facts["probes"][n])
+    z, still = facts["probes"][low] - h, rho * g * (h - facts["probes"][low])
+    crest_p = stats[f"peak_{low}"]["mean"] - still
+    lin_p = wave_loads.linear_standing_pressure(H, h, T, z, rho, g)
+    sf_p = sf["crest"]["profile"](z) - still
+    sf_crest, sf_trough = sf["crest"]["force"] - hydrostatic, sf["trough"]["force"] - hydrostatic
+
+    def against(x, ref):
+        return f"{x:.1f} against linear {ref[0]:.1f} ({100 * (x - ref[0]) / abs(ref[0]):+.0f}%), Sainflou " \
+               f"{ref[1]:.1f} ({100 * (x - ref[1]) / abs(ref[1]):+.0f}%)"
+    c.report(f"absorbing, [12, {END:g}] s ({len(rows)} waves), H_i = {H:.4f} m (two gauges): crest dynamic force "
+             "[N/m]", against(crest, (lin_f, sf_crest)))
+    c.report("absorbing: trough dynamic force [N/m]", against(trough, (-lin_f, sf_trough)))
+    c.report("absorbing: force amplitude (crest - trough) / 2 [N/m]",
+             against(0.5 * (crest - trough), (lin_f, 0.5 * (sf_crest - sf_trough))))
+    c.report(f"absorbing: {low} crest dynamic pressure [Pa]", against(crest_p, (lin_p, sf_p)))
+    c.report("absorbing: impulse per wave [N s/m], resultant height at peak [m]",
+             f"{stats['impulse']['mean']:.1f} +/- {stats['impulse']['std']:.1f}, "
+             f"{stats['resultant_height']['mean']:.3f}")
 c.check("the paddle's own wave kept", f"{100 * (abs(r1['ag']) - abs(r0['ag'])) / abs(r0['ag']):+.1f}%",
         abs(abs(r1["ag"]) - abs(r0["ag"])) <= 0.05 * abs(r0["ag"]), "within 5%")
 c.check("the piston's reflection coefficient with absorption", f"{r0['kp']:.3f} -> {r1['kp']:.3f}",
