@@ -39,8 +39,8 @@ p.add_argument("--out", required=True)
 p.add_argument("--threads", default="", help="threads of each run (default: mps's choice)")
 p.add_argument("--quick", action="store_true", help="dt = 2e-3 s only")
 p.add_argument("--reuse", action="store_true")
-p.add_argument("--keep", action="store_true", help="keep the runs in --out that completed and run only the others "
-               "(an interrupted study goes on where it stopped)")
+p.add_argument("--keep", action="store_true", help="keep the runs in --out that completed, resume those that "
+               "stopped with a checkpoint, and run only the others (an interrupted study goes on where it stopped)")
 p.add_argument("--images", metavar="DIR", help="where the plots also go under the names docs/validation.md uses "
                "(default: docs/images; none with --quick unless given)")
 p.add_argument("--no-images", action="store_true", help="write the plots into --out only")
@@ -63,6 +63,13 @@ def study(case, folder, schemes, dts, sensor, extra=()):
     if args.reuse:
         return
     for dt in dts:
+        if args.keep:  # an interrupted run with a checkpoint goes on from it
+            for s in schemes:
+                run = os.path.join(folder, f"{s}_dt{dt}")
+                if not completed(run) and os.path.exists(os.path.join(run, "checkpoint.mps")):
+                    cmd = [args.mps, "resume", run, *v.thread_args(args), "--quiet"]
+                    print("resuming:", " ".join(cmd), flush=True)
+                    subprocess.run(cmd)
         todo = [s for s in schemes if not (args.keep and completed(os.path.join(folder, f"{s}_dt{dt}")))]
         if len(todo) < len(schemes):
             print(f"kept (completed): {', '.join(f'{s}_dt{dt}' for s in schemes if s not in todo) or '-'}", flush=True)
