@@ -701,14 +701,18 @@ height = 0.1
             return subprocess.Popen([MPS, "run", DAM, "--out", out, "--threads", "2", *self.SHORT, *extra],
                                     stdout=log, stderr=subprocess.STDOUT, text=True)
 
-    def wait_for(self, process, condition, what):
-        for _ in range(12000):  # a minute: the sanitized build is ten times slower
+    def wait_for(self, process, condition, what, limit=600.0):
+        # up to ten minutes (it returns as soon as the condition holds): the sanitized build is ten times slower,
+        # and a run forced to 2 threads beside another busy process was seen 5 to 46 times slower; one minute
+        # failed on 2026-12-21 with two other runs on the machine
+        deadline = time.monotonic() + limit
+        while time.monotonic() < deadline:
             if condition():
                 return
             if process.poll() is not None:
                 self.fail(f"the run ended (status {process.returncode}) before {what}")
             time.sleep(0.005)
-        self.fail(f"no {what} after a minute")
+        self.fail(f"no {what} after {limit:g} s")
 
     def test_a_killed_run_resumes_from_its_checkpoint_to_the_same_bits_on_another_thread_count(self):
         reference = self.reference_run()
