@@ -16,7 +16,6 @@ wall's reflection from 5.3 s on, too soon after the front for a clean incident w
                 per-wave peaks, impulse, resultant height and probe pressures in the window; P-PND-DF-HG's crest
                 pressure at the lowest probe and crest force within 20% of Sainflou's (second order), the small
                 wave's within 10% of linear theory; the same printed for O-PND."""
-import math
 import os
 import sys
 
