@@ -55,8 +55,7 @@ struct Absorption {
   Real correction_at(Real t) const {
     if (!(t < times.back())) return corrections.back() + velocity * (t - times.back());
     if (!(t > times.front())) return corrections.front();
-    const auto k =
-        static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin()) - 1;
+    const std::size_t k = step_of(t);
     const Real w = (t - times[k]) / (times[k + 1] - times[k]);
     return corrections[k] + w * (corrections[k + 1] - corrections[k]);
   }
@@ -64,9 +63,12 @@ struct Absorption {
   Real rate_at(Real t) const {
     if (!(t < times.back()) || times.size() < 2) return velocity;
     if (!(t > times.front())) return 0;
-    const auto k =
-        static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin()) - 1;
+    const std::size_t k = step_of(t);
     return (corrections[k + 1] - corrections[k]) / (times[k + 1] - times[k]);
+  }
+  /// The step [times[k], times[k + 1]) that holds t, for times.front() < t < times.back().
+  std::size_t step_of(Real t) const {
+    return static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin()) - 1;
   }
   /// eta_T(t) [m] of the uncorrected law.
   inline Real target(const MotionLaw& law, Real t) const;

@@ -37,9 +37,8 @@ inline Real piston_height_per_stroke(Real kh) {
 /// stroke at the still-water level (2 (h - l) tan of the angle amplitude): the paddle displacement grows
 /// linearly from the hinge to the surface and is zero below the hinge, so that
 ///   H / S = 4 sinh(kh) / (sinh 2kh + 2kh) (sinh kh + (cosh kl - cosh kh) / (k (h - l))),
-/// which for a hinge on the floor (l = 0) is docs/method.md section 7's 4 sinh kh (kh sinh kh - cosh kh + 1)
-/// / (kh (sinh 2kh
-/// + 2kh)).
+/// which for a hinge on the floor (l = 0) is docs/method.md section 7's
+///   4 sinh kh (kh sinh kh - cosh kh + 1) / (kh (sinh 2kh + 2kh)).
 inline Real flap_height_per_stroke(Real k, Real depth, Real hinge_height) {
   const Real kh = k * depth;
   return 4 * std::sinh(kh) / (std::sinh(2 * kh) + 2 * kh) *

@@ -92,8 +92,8 @@ StepReport SemiImplicitStep<Dim>::advance(ParticleSet<Dim>& p, const StepForcing
   // (docs/validation.md: with collisions only after the correction, the divergence-free terms stopped
   // colliding pairs by an impulsive pressure that overshoots, and O-PND-DF and O-PND-DF-HG threw particles
   // out of the dam break)
-  moving_walls_.absorb(p, forcing.time, settings_.dt,
-                       settings_.spacing);  // an absorbing paddle's correction (none otherwise)
+  // an absorbing paddle's correction from its gauge at t (none otherwise), then every moving wall at t + dt
+  moving_walls_.absorb(p, forcing.time, settings_.dt, settings_.spacing);
   moving_walls_.place(p, forcing.time + settings_.dt);
   bodies_.predict(p, settings_.dt);
   predict(p, forcing);
