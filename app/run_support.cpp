@@ -52,7 +52,8 @@ void catch_stop_signals() {
 
 /// What a checkpoint of this folder must match to go on: this build, the folder's case.toml and series,
 /// the particles the case builds.
-CheckpointIdentity identity_of(const Case& c, const fs::path& folder) {
+template <int Dim>
+CheckpointIdentity identity_of(const Case<Dim>& c, const fs::path& folder) {
   static const std::string build = executable_fingerprint();
   std::vector<fs::path> files{folder / "case.toml"};
   for (const auto& input : c.inputs) files.push_back(folder / input.name);
@@ -75,7 +76,8 @@ int terminal_columns() {
 
 /// Live progress: one line rewritten in place on a terminal, plain periodic lines otherwise, nothing when
 /// quiet.
-class ProgressPrinter : public RunObserver<2> {
+template <int Dim>
+class ProgressPrinter : public RunObserver<Dim> {
  public:
   explicit ProgressPrinter(bool quiet) : quiet_(quiet), terminal_(isatty(STDOUT_FILENO) != 0) {}
 
@@ -124,7 +126,7 @@ class ProgressPrinter : public RunObserver<2> {
     std::fflush(stderr);
   }
 
-  void on_finish(const RunResult&, const ParticleSet<2>&) override {
+  void on_finish(const RunResult&, const ParticleSet<Dim>&) override {
     if (open_line_) fmt::print("\n"), open_line_ = false;
   }
 
@@ -136,13 +138,14 @@ class ProgressPrinter : public RunObserver<2> {
 };
 
 /// Forwards every call to several observers.
-class Observers : public RunObserver<2> {
+template <int Dim>
+class Observers : public RunObserver<Dim> {
  public:
-  explicit Observers(std::vector<RunObserver<2>*> all) : all_(std::move(all)) {}
+  explicit Observers(std::vector<RunObserver<Dim>*> all) : all_(std::move(all)) {}
   void on_start(Index first_step) override {
     for (auto* o : all_) o->on_start(first_step);
   }
-  void on_snapshot(Index n, Real t, const ParticleSet<2>& p) override {
+  void on_snapshot(Index n, Real t, const ParticleSet<Dim>& p) override {
     for (auto* o : all_) o->on_snapshot(n, t, p);
   }
   void on_checkpoint(Index s, Real t, const std::string& state) override {
@@ -163,12 +166,12 @@ class Observers : public RunObserver<2> {
   void on_warning(std::string_view m) override {
     for (auto* o : all_) o->on_warning(m);
   }
-  void on_finish(const RunResult& r, const ParticleSet<2>& p) override {
+  void on_finish(const RunResult& r, const ParticleSet<Dim>& p) override {
     for (auto* o : all_) o->on_finish(r, p);
   }
 
  private:
-  std::vector<RunObserver<2>*> all_;
+  std::vector<RunObserver<Dim>*> all_;
 };
 
 const auto program_start = std::chrono::steady_clock::now();
@@ -177,7 +180,8 @@ const auto program_start = std::chrono::steady_clock::now();
 /// the summary of the run it would have continued), and brings it up to date at every checkpoint, once the
 /// checkpoint is on disk: a run killed outright (SIGKILL, a reboot) leaves a summary that says how far it
 /// got and from where it resumes.
-class RunningMark : public RunObserver<2> {
+template <int Dim>
+class RunningMark : public RunObserver<Dim> {
  public:
   RunningMark(const fs::path& file, RunSummary& summary) : file_(file), summary_(summary) {}
   void on_start(Index) override {
@@ -206,7 +210,8 @@ class RunningMark : public RunObserver<2> {
 /// Watches every sensor's samples: one that reads 0 or nan at every sample of the run read nothing (a dry
 /// probe, a face that stays dry, a gauge the water never reaches), which the summary records and the end
 /// of the run says.
-class SensorWatch : public RunObserver<2> {
+template <int Dim>
+class SensorWatch : public RunObserver<Dim> {
  public:
   explicit SensorWatch(std::size_t sensors) : read_something_(sensors, false) {}
   void on_sample(Real, std::span<const Real> values) override {
@@ -236,25 +241,38 @@ int report_input_error(const fs::path& file, const InputError& e) {
 namespace {
 
 /// The four kernel radii of a step with their lattice reference values (names as in summary.json).
-std::vector<RunSummary::Radius> radius_facts(const StepSettings<2>& s) {
+template <int Dim>
+std::vector<RunSummary::Radius> radius_facts(const StepSettings<Dim>& s) {
   const std::pair<const char*, Real> radii[] = {{"number_density", s.radii.number_density},
                                                 {"gradient", s.radii.gradient},
                                                 {"divergence", s.radii.divergence},
                                                 {"laplacian", s.radii.laplacian}};
   std::vector<RunSummary::Radius> facts;
   for (const auto& [name, r] : radii) {
-    const auto ref = lattice_reference<2>(r * s.spacing, s.spacing);
+    const auto ref = lattice_reference<Dim>(r * s.spacing, s.spacing);
     facts.push_back({name, r, ref.n0, ref.lambda / (s.spacing * s.spacing)});
   }
   return facts;
 }
 
+/// "(x, y)" or "(x, y, z)" with 4 significant digits.
+template <int Dim>
+std::string point_text(const Vec<Dim>& x) {
+  std::string text = "(";
+  for (int d = 0; d < Dim; ++d) text += fmt::format("{}{:.4g}", d ? ", " : "", x[d]);
+  return text + ")";
+}
+
 }  // namespace
 
-void print_case_facts(const Case& c) {
+template <int Dim>
+void print_case_facts(const Case<Dim>& c) {
   const auto& s = c.run.step;
   const auto& p = c.particles;
   fmt::print("case        {}{}\n", c.name, c.description.empty() ? "" : "  (" + c.description + ")");
+  if constexpr (Dim == 3)
+    fmt::print("dimension   3 (z vertical), gravity ({:g}, {:g}, {:g}) m/s^2\n", s.gravity[0], s.gravity[1],
+               s.gravity[2]);
   fmt::print("particles   {} fluid, {} wall, {} dummy, {} rigid ({} in all), l0 = {:g} m\n",
              p.count(ParticleKind::fluid), p.count(ParticleKind::wall), p.count(ParticleKind::dummy),
              p.count(ParticleKind::rigid), p.size(), s.spacing);
@@ -288,7 +306,7 @@ void print_case_facts(const Case& c) {
   Real low = INFINITY, high = -INFINITY;
   for (Index i = 0; i < p.size(); ++i)
     if (p.kind[i] == ParticleKind::fluid)
-      low = std::min(low, p.position[i][1]), high = std::max(high, p.position[i][1]);
+      low = std::min(low, p.position[i][Dim - 1]), high = std::max(high, p.position[i][Dim - 1]);
   const Real height = high - low + s.spacing;
   const Real speed = std::sqrt(2 * s.gravity.norm() * height);
   fmt::print(
@@ -365,10 +383,10 @@ void print_case_facts(const Case& c) {
   }
   for (const auto& z : c.run.step.damping_zones)
     fmt::print(
-        "damping     {}from ({:.4g}, {:.4g}) to ({:.4g}, {:.4g}) m: fluid velocities times exp(-{:g} dt s^2) "
+        "damping     {}from {} to {} m: fluid velocities times exp(-{:g} dt s^2) "
         "a step, s "
         "from 0 to 1 across the zone ({:.3g} per step at its end)\n",
-        z.name.empty() ? "" : "'" + z.name + "' ", z.start[0], z.start[1], z.end[0], z.end[1], z.rate,
+        z.name.empty() ? "" : "'" + z.name + "' ", point_text<Dim>(z.start), point_text<Dim>(z.end), z.rate,
         std::exp(-z.rate * c.run.time.dt));
   fmt::print("sensors     {}{}\n", c.sensors.size(),
              c.sensors.empty() ? "" : ", each with what and where it reads:");
@@ -387,7 +405,8 @@ void claim_run_folder(const fs::path& folder, bool overwrite) {
     throw RunFolderTaken(folder, earlier);
 }
 
-void prepare_run_folder(const fs::path& folder, const Case& c, bool overwrite) {
+template <int Dim>
+void prepare_run_folder(const fs::path& folder, const Case<Dim>& c, bool overwrite) {
   claim_run_folder(folder, overwrite);
   clear_run_folder(folder);
   // the files the case reads (motion series), under the names its resolved case.toml gives them
@@ -396,7 +415,8 @@ void prepare_run_folder(const fs::path& folder, const Case& c, bool overwrite) {
   write_file_atomically(folder / "case.toml", c.resolved_toml);
 }
 
-RunSummary execute(Case& c, const fs::path& folder, bool quiet, std::vector<RunObserver<2>*> extra,
+template <int Dim>
+RunSummary execute(Case<Dim>& c, const fs::path& folder, bool quiet, std::vector<RunObserver<Dim>*> extra,
                    const Checkpoint* resume) {
   std::vector<std::string> names;
   for (const auto& s : c.run.sensors) names.push_back(fmt::format("{} [{}]", s.name, unit_of(s)));
@@ -417,19 +437,19 @@ RunSummary execute(Case& c, const fs::path& folder, bool quiet, std::vector<RunO
   summary.sensors = c.sensors;
   summary.result.status = "running";
   if (resume != nullptr) summary.result.steps = resume->step, summary.result.end_time = resume->time;
-  RunningMark running(folder / "summary.json", summary);
+  RunningMark<Dim> running(folder / "summary.json", summary);
 
   catch_stop_signals();
-  RunFolderWriter<2> writer(folder, c.output.snapshots, names, identity_of(c, folder),
-                            resume != nullptr ? &resume->outputs : nullptr);
-  ProgressPrinter progress(quiet);
-  SensorWatch watch(c.run.sensors.size());
+  RunFolderWriter<Dim> writer(folder, c.output.snapshots, names, identity_of(c, folder),
+                              resume != nullptr ? &resume->outputs : nullptr);
+  ProgressPrinter<Dim> progress(quiet);
+  SensorWatch<Dim> watch(c.run.sensors.size());
   // the writer before the mark: the summary names a checkpoint only once it is on disk
-  std::vector<RunObserver<2>*> all{&writer, &running, &progress, &watch};
+  std::vector<RunObserver<Dim>*> all{&writer, &running, &progress, &watch};
   all.insert(all.end(), extra.begin(), extra.end());
-  Observers observers(all);
-  summary.result = run_simulation<2>(c.run, c.particles, observers, &stop_requested,
-                                     resume != nullptr ? &resume->state : nullptr);
+  Observers<Dim> observers(all);
+  summary.result = run_simulation<Dim>(c.run, c.particles, observers, &stop_requested,
+                                       resume != nullptr ? &resume->state : nullptr);
   watch.record(summary.sensors);
   summary.process_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - program_start).count();
@@ -531,8 +551,8 @@ int exit_status(const RunSummary& s) {
 
 int check(const fs::path& file, const std::vector<std::string>& sets) {
   try {
-    const Case c = load_case(file, sets);
-    print_case_facts(c);
+    const AnyCase c = load_case(file, sets);
+    std::visit([](const auto& loaded) { print_case_facts(loaded); }, c);
     fmt::print("ok\n");
     return 0;
   } catch (const InputError& e) {
@@ -551,21 +571,16 @@ std::vector<std::string> overrides(const RunOptions& options) {
 }
 
 /// The thread count: the user's when given, else the governor's (all cores, or one on a busy machine).
-void choose_threads(Case& c, const RunOptions& options) {
+template <int Dim>
+void choose_threads(Case<Dim>& c, const RunOptions& options) {
   if (options.threads > 0) set_thread_count(options.threads);
   c.run.adaptive_threads = options.threads <= 0;
   adaptive_shares() = !options.static_split;
 }
 
-}  // namespace
-
-int run(const fs::path& file, const std::string& out, const RunOptions& options) {
-  Case c;
-  try {
-    c = load_case(file, overrides(options));
-  } catch (const InputError& e) {
-    return report_input_error(file, e);
-  }
+/// `mps run` of a loaded case of dimension Dim.
+template <int Dim>
+int run_case(Case<Dim>& c, const std::string& out, const RunOptions& options) {
   choose_threads(c, options);
   const fs::path folder = out.empty() ? fs::path("runs") / c.name : fs::path(out);
   try {
@@ -583,6 +598,22 @@ int run(const fs::path& file, const std::string& out, const RunOptions& options)
   const RunSummary summary = execute(c, folder, options.quiet);
   print_run_report(summary, folder, options.quiet);
   return exit_status(summary);
+}
+
+/// `mps resume` of the loaded case of a locked run folder.
+template <int Dim>
+int resume_case(Case<Dim>& c, const fs::path& folder, const RunOptions& options);
+
+}  // namespace
+
+int run(const fs::path& file, const std::string& out, const RunOptions& options) {
+  std::optional<AnyCase> c;
+  try {
+    c = load_case(file, overrides(options));
+  } catch (const InputError& e) {
+    return report_input_error(file, e);
+  }
+  return std::visit([&](auto& loaded) { return run_case(loaded, out, options); }, *c);
 }
 
 int resume(const fs::path& folder, const RunOptions& options) {
@@ -619,12 +650,19 @@ int resume(const fs::path& folder, const RunOptions& options) {
     fmt::print(stderr, "error: cannot resume {}: {}\n", folder.string(), e.what());
     return 3;
   }
-  Case c;
+  std::optional<AnyCase> c;
   try {
     c = load_case(file, {});
   } catch (const InputError& e) {
     return report_input_error(file, e);
   }
+  return std::visit([&](auto& loaded) { return resume_case(loaded, folder, options); }, *c);
+}
+
+namespace {
+
+template <int Dim>
+int resume_case(Case<Dim>& c, const fs::path& folder, const RunOptions& options) {
   const auto refuse = [&](const std::string& why) {
     fmt::print(stderr, "error: cannot resume {}: {}\n", folder.string(), why);
     return 2;
@@ -666,5 +704,16 @@ int resume(const fs::path& folder, const RunOptions& options) {
   print_run_report(summary, folder, options.quiet);
   return exit_status(summary);
 }
+
+}  // namespace
+
+template void print_case_facts<2>(const Case<2>&);
+template void print_case_facts<3>(const Case<3>&);
+template void prepare_run_folder<2>(const fs::path&, const Case<2>&, bool);
+template void prepare_run_folder<3>(const fs::path&, const Case<3>&, bool);
+template RunSummary execute<2>(Case<2>&, const fs::path&, bool, std::vector<RunObserver<2>*>,
+                               const Checkpoint*);
+template RunSummary execute<3>(Case<3>&, const fs::path&, bool, std::vector<RunObserver<3>*>,
+                               const Checkpoint*);
 
 }  // namespace mps::app

@@ -17,7 +17,8 @@ namespace mps::app {
 int report_input_error(const std::filesystem::path& file, const InputError& e);
 
 /// The particle counts, reference values, scheme and time-step figures of a case.
-void print_case_facts(const Case& c);
+template <int Dim>
+void print_case_facts(const Case<Dim>& c);
 
 /// A run folder that holds another run, which the command was not asked to replace.
 class RunFolderTaken : public std::runtime_error {
@@ -40,7 +41,8 @@ void claim_run_folder(const std::filesystem::path& folder, bool overwrite);
 
 /// Claims the run folder, clears an earlier run from it (only with `overwrite`) and writes case.toml and the
 /// copies of the series the case reads; throws RunFolderTaken, or std::runtime_error when it cannot.
-void prepare_run_folder(const std::filesystem::path& folder, const Case& c, bool overwrite);
+template <int Dim>
+void prepare_run_folder(const std::filesystem::path& folder, const Case<Dim>& c, bool overwrite);
 
 /// Prints why a command does not write into a folder that holds a run, and what to type instead; returns
 /// the exit status 3.
@@ -50,8 +52,9 @@ int report_taken_folder(const RunFolderTaken& taken);
 /// progress unless quiet, and with `extra` observers; returns the summary it wrote.
 /// With `resume` (a checkpoint of this folder, checked by `resume`), the run goes on from it and appends
 /// to the outputs.
-RunSummary execute(Case& c, const std::filesystem::path& folder, bool quiet,
-                   std::vector<RunObserver<2>*> extra = {}, const Checkpoint* resume = nullptr);
+template <int Dim>
+RunSummary execute(Case<Dim>& c, const std::filesystem::path& folder, bool quiet,
+                   std::vector<RunObserver<Dim>*> extra = {}, const Checkpoint* resume = nullptr);
 
 /// The end-of-run report: status, cost, PPE statistics and the split of the time over the stages.
 void print_run_report(const RunSummary& s, const std::filesystem::path& folder, bool quiet);

@@ -28,7 +28,8 @@ const std::vector<std::string> all_schemes{"O-PND",    "P-PND",       "O-PND-DF"
                                            "P-PND-DF", "O-PND-DF-HG", "P-PND-DF-HG"};
 
 /// Records the samples of one sensor column during a run.
-class SeriesRecorder : public RunObserver<2> {
+template <int Dim>
+class SeriesRecorder : public RunObserver<Dim> {
  public:
   explicit SeriesRecorder(std::size_t column) : column_(column) {}
   void on_sample(Real t, std::span<const Real> values) override {
@@ -125,17 +126,22 @@ int study(const fs::path& file, const std::string& out, const RunOptions& option
       c.sets.push_back("pressure.scheme=" + scheme);
       c.sets.push_back("time.dt=" + dt);
       try {
-        const Case loaded = load_case(file, c.sets);
-        case_name = loaded.name;
-        std::size_t k = 0;
-        for (; k < loaded.run.sensors.size() && loaded.run.sensors[k].name != study.sensor; ++k) {
-        }
-        if (k == loaded.run.sensors.size()) {
+        const AnyCase any = load_case(file, c.sets);
+        const bool found = std::visit(
+            [&](const auto& loaded) {
+              case_name = loaded.name;
+              std::size_t k = 0;
+              for (; k < loaded.run.sensors.size() && loaded.run.sensors[k].name != study.sensor; ++k) {
+              }
+              column = k;
+              if (study.from < 0) from = loaded.run.settling.duration;
+              return k < loaded.run.sensors.size();
+            },
+            any);
+        if (!found) {
           problems.push_back({"--sensor", fmt::format("the case has no sensor named \"{}\"", study.sensor)});
           return report_input_error(file, InputError(problems));
         }
-        column = k;
-        if (study.from < 0) from = loaded.run.settling.duration;
       } catch (const InputError& e) {
         fmt::print(stderr, "with {} and dt = {}:\n", scheme, dt);
         return report_input_error(file, e);
@@ -174,39 +180,49 @@ int study(const fs::path& file, const std::string& out, const RunOptions& option
                case_name, study.sensor, combinations.size(), from, study.window);
   int failures = 0;
   for (const auto& combination : combinations) {
-    Case c = load_case(file, combination.sets);
-    c.run.adaptive_threads = options.threads <= 0;
-    const fs::path run_folder = folder / combination.folder_name;
-    try {
-      prepare_run_folder(run_folder, c, options.overwrite);
-    } catch (const RunFolderTaken& taken) {  // written into since the study started
-      return report_taken_folder(taken);
-    } catch (const std::exception& e) {
-      fmt::print(stderr, "error: cannot prepare the run folder {}: {}\n", run_folder.string(), e.what());
-      return 3;
-    }
-    SeriesRecorder series(column);
-    // one line per run in the study; the live progress line only on a terminal
-    const RunSummary s = execute(c, run_folder, options.quiet || isatty(STDOUT_FILENO) == 0, {&series});
-    if (stop_requested) {
-      fmt::print(stderr, "study interrupted during {}\n", combination.folder_name);
-      return 130;
-    }
-    const auto stats = signal_statistics(series.t(), series.v(), from, c.run.time.end, study.window);
-    const RunResult& r = s.result;
-    failures += r.status != "completed";
-    rows.push_back({combination.scheme, combination.dt,
-                    fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{},{:.4g},{},{:.4g},{:.4g},{},{:.4g},{}",
-                                combination.scheme, combination.dt, r.status, stats.mean, stats.maximum,
-                                stats.oscillation_index, stats.samples, r.mean_iterations, r.max_iterations,
-                                r.mean_surface_particles, r.mean_gradient_fallbacks, r.steps, r.wall_seconds,
-                                settings)});
-    if (!options.quiet || r.status != "completed")
-      fmt::print(
-          "{:<22} {:<10} {:>7} steps {:>8.1f} s   {}: mean {:.6g}  max {:.6g}  oscillation index {:.4g}  PPE "
-          "{:.1f} it{}\n",
-          combination.folder_name, r.status, r.steps, r.wall_seconds, study.sensor, stats.mean, stats.maximum,
-          stats.oscillation_index, r.mean_iterations, r.status == "completed" ? "" : "  (" + r.reason + ")");
+    AnyCase any = load_case(file, combination.sets);
+    const int status = std::visit(
+        [&](auto& c) {
+          constexpr int Dim = std::remove_reference_t<decltype(c)>::dimension;
+          c.run.adaptive_threads = options.threads <= 0;
+          const fs::path run_folder = folder / combination.folder_name;
+          try {
+            prepare_run_folder(run_folder, c, options.overwrite);
+          } catch (const RunFolderTaken& taken) {  // written into since the study started
+            return report_taken_folder(taken);
+          } catch (const std::exception& e) {
+            fmt::print(stderr, "error: cannot prepare the run folder {}: {}\n", run_folder.string(),
+                       e.what());
+            return 3;
+          }
+          SeriesRecorder<Dim> series(column);
+          // one line per run in the study; the live progress line only on a terminal
+          const RunSummary s = execute(c, run_folder, options.quiet || isatty(STDOUT_FILENO) == 0, {&series});
+          if (stop_requested) {
+            fmt::print(stderr, "study interrupted during {}\n", combination.folder_name);
+            return 130;
+          }
+          const auto stats = signal_statistics(series.t(), series.v(), from, c.run.time.end, study.window);
+          const RunResult& r = s.result;
+          failures += r.status != "completed";
+          rows.push_back({combination.scheme, combination.dt,
+                          fmt::format("{},{},{},{:.9g},{:.9g},{:.9g},{},{:.4g},{},{:.4g},{:.4g},{},{:.4g},{}",
+                                      combination.scheme, combination.dt, r.status, stats.mean, stats.maximum,
+                                      stats.oscillation_index, stats.samples, r.mean_iterations,
+                                      r.max_iterations, r.mean_surface_particles, r.mean_gradient_fallbacks,
+                                      r.steps, r.wall_seconds, settings)});
+          if (!options.quiet || r.status != "completed")
+            fmt::print(
+                "{:<22} {:<10} {:>7} steps {:>8.1f} s   {}: mean {:.6g}  max {:.6g}  oscillation index "
+                "{:.4g}  PPE "
+                "{:.1f} it{}\n",
+                combination.folder_name, r.status, r.steps, r.wall_seconds, study.sensor, stats.mean,
+                stats.maximum, stats.oscillation_index, r.mean_iterations,
+                r.status == "completed" ? "" : "  (" + r.reason + ")");
+          return -1;
+        },
+        any);
+    if (status >= 0) return status;
   }
   const std::string csv = merged_study_table(folder, settings, rows);
   { std::ofstream(folder / "study.csv") << csv; }

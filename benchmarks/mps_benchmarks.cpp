@@ -32,7 +32,7 @@ struct Tank {
 
   explicit Tank(Index particles) {
     const int n = static_cast<int>(std::sqrt(static_cast<double>(particles)) * 0.93);
-    Geometry g;
+    Geometry<2> g;
     g.walls.push_back(box_wall({0, 0}, {n * l0, 1.2 * n * l0}, true, 1, 2));
     g.fluid.push_back({{0, 0}, {n * l0, n * l0}});
     p = build_particles(g, l0);

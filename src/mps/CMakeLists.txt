@@ -14,6 +14,7 @@ add_library(mps_lib STATIC
   time/run_monitor.cpp
   sensors/time_series.cpp
   cases/geometry.cpp
+  cases/geometry_3d.cpp
   cases/wall_motion_check.cpp
   io/atomic_file.cpp
   io/case_reader.cpp

@@ -172,13 +172,13 @@ std::vector<Vec<2>> body_points(const BodyShape& body, Real l0) {
 }
 
 /// How messages name wall k.
-std::string wall_label(const Geometry& g, std::size_t k) {
+std::string wall_label(const Geometry<2>& g, std::size_t k) {
   return g.walls[k].label.empty() ? fmt::format("wall {}", k) : g.walls[k].label;
 }
 
 /// Where a fluid block is refused: the walls that have its centre on their solid side, as the likely
 /// mistake (a polyline traced the other way round, or its solid_side the wrong one); "" when none has.
-std::string reversed_side_hint(const Geometry& g, const FluidRectangle& block) {
+std::string reversed_side_hint(const Geometry<2>& g, const FluidRectangle& block) {
   const Vec<2> centre = 0.5 * (block.lower + block.upper);
   std::string walls;
   for (std::size_t k = 0; k < g.walls.size(); ++k)
@@ -216,7 +216,7 @@ WallPolyline box_wall(const Vec<2>& lower, const Vec<2>& upper, bool open_top, i
   return w;
 }
 
-ParticleSet<2> build_particles(const Geometry& geometry, Real l0) {
+ParticleSet<2> build_particles(const Geometry<2>& geometry, Real l0) {
   ParticleSet<2> p;
   std::vector<InputProblem> problems;
   PointSet taken(0.5 * l0);

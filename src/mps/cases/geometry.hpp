@@ -1,6 +1,8 @@
 #pragma once
-/// Geometry primitives of a 2D case and the particles they make: fluid rectangles and walls as polylines (a
-/// box is a polyline), each wall with its layers of wall and dummy particles.
+/// Geometry primitives of a case and the particles they make. 2D: fluid rectangles and walls as polylines (a
+/// box is a polyline), each wall with its layers of wall and dummy particles. 3D: fluid boxes, rectangular
+/// tanks open at the top and solid box obstacles, each with its layers; the vertical axis is the last (y in
+/// 2D, z in 3D).
 #include <string>
 #include <vector>
 
@@ -8,13 +10,15 @@
 
 namespace mps {
 
-/// A rectangle filled with fluid particles at lower + (i + 1/2) l0 (every centre inside the rectangle).
-struct FluidRectangle {
-  Vec<2> lower = Vec<2>::Zero(), upper = Vec<2>::Zero();  ///< [m]
+/// A rectangle (box) filled with fluid particles at lower + (i + 1/2) l0 (every centre inside it).
+template <int Dim>
+struct FluidBox {
+  Vec<Dim> lower = Vec<Dim>::Zero(), upper = Vec<Dim>::Zero();  ///< [m]
   /// Drop the particles on the solid side of a wall or closer than 0.75 l0 to a wall particle (water over a
   /// beach), instead of refusing the block.
   bool clip_to_walls = false;
 };
+using FluidRectangle = FluidBox<2>;
 
 /// A wall traced along its fluid-side surface. Layer m (m = 0, 1, ...) lies at (m + 1/2) l0 from that surface
 /// on the solid side; the first `wall_layers` layers are wall particles, the next `dummy_layers` dummies.
@@ -37,10 +41,34 @@ struct BodyShape {
   Real angle = 0;                  ///< counter-clockwise [rad]
 };
 
-struct Geometry {
+/// A 3D box-shaped wall, with its layers of wall and dummy particles at (m + 1/2) l0 behind its faces.
+/// A tank: its faces are the inner faces of the box lower..upper (the floor and four sides, open at the
+/// top), its layers outside. An obstacle: a solid box standing in the fluid, its faces the box's outer
+/// faces and its layers inside; the face it stands on (within l0 / 2 of a tank's floor) has none.
+struct WallBox {
+  Vec<3> lower = Vec<3>::Zero(), upper = Vec<3>::Zero();  ///< [m]
+  bool obstacle = false;                                  ///< solid inside (else a tank, solid outside)
+  int wall_layers = 1;
+  int dummy_layers = 2;
+  std::string label;  ///< how messages name it
+};
+
+template <int Dim>
+struct Geometry;
+
+template <>
+struct Geometry<2> {
   std::vector<FluidRectangle> fluid;
   std::vector<WallPolyline> walls;
   std::vector<BodyShape> bodies;
+};
+
+/// A 3D case's geometry: fluid boxes and box walls (tanks and obstacles), the walls in the order of the
+/// case (a wall's index is its particles' group).
+template <>
+struct Geometry<3> {
+  std::vector<FluidBox<3>> fluid;
+  std::vector<WallBox> walls;
 };
 
 /// A point of a body's unturned outline where it is: turned by the body's angle about its centre.
@@ -60,6 +88,13 @@ WallPolyline box_wall(const Vec<2>& lower, const Vec<2>& upper, bool open_top, i
 /// "geometry.fluid[k]" / "geometry.wall[k]") for fluid that overlaps a wall, lies outside the walls, or
 /// blocks that hold no particle, and ("body[k]") for a body that holds no particle, lies outside the walls or
 /// comes closer than 0.75 l0 to a wall or another body.
-ParticleSet<2> build_particles(const Geometry& geometry, Real l0);
+ParticleSet<2> build_particles(const Geometry<2>& geometry, Real l0);
+
+/// The particles of a 3D geometry at spacing l0 [m]: walls first (group = wall index), then fluid (group =
+/// block index). A tank's layer of a point outside its inner box is the largest of its per-axis layers
+/// (the corners filled), an obstacle's the smallest over its faces. Throws InputError ("geometry.fluid[k]")
+/// for fluid outside the tanks or within 0.25 l0 of an obstacle (closer than 0.75 l0 to its wall particles)
+/// unless the block clips to the walls, and for blocks that hold no particle.
+ParticleSet<3> build_particles(const Geometry<3>& geometry, Real l0);
 
 }  // namespace mps

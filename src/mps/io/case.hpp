@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include "mps/cases/geometry.hpp"
@@ -72,16 +73,18 @@ struct InputFile {
   std::string name;  ///< its name in the run folder
 };
 
+/// A case of dimension Dim (2 or 3, `case.dimension`; the vertical axis is the last: y in 2D, z in 3D).
+template <int Dim>
 struct Case {
+  static constexpr int dimension = Dim;
   std::string name;
   std::string description;
-  int dimension = 2;
   std::filesystem::path source;  ///< the case file
   std::string scheme;            ///< the paper's name of the pressure scheme in force
-  Geometry geometry;
-  RunSettings<2> run;
+  Geometry<Dim> geometry;
+  RunSettings<Dim> run;
   OutputSettings output;
-  ParticleSet<2> particles;  ///< built from the geometry
+  ParticleSet<Dim> particles;  ///< built from the geometry
   std::vector<WaveMakerFacts> wave_makers;
   std::vector<BodyFacts> bodies;
   std::vector<SensorFacts> sensors;
@@ -92,13 +95,17 @@ struct Case {
   std::string resolved_json;  ///< the same, as JSON
 };
 
+/// A case of either dimension, as its file chose (`case.dimension`); app/ picks the instantiation once, by
+/// visiting it.
+using AnyCase = std::variant<Case<2>, Case<3>>;
+
 /// Reads, overrides ("dotted.key=value") and validates a case, and builds its particles. Throws InputError
 /// with every problem found, each naming its key; nothing is written.
-Case load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides);
+AnyCase load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides);
 
 /// The same for the text of a case file; `file` names it in messages, and the files it reads (a motion's
 /// series) are found relative to its folder.
-Case load_case_text(std::string_view text, const std::filesystem::path& file,
-                    const std::vector<std::string>& overrides);
+AnyCase load_case_text(std::string_view text, const std::filesystem::path& file,
+                       const std::vector<std::string>& overrides);
 
 }  // namespace mps

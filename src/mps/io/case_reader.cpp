@@ -51,7 +51,8 @@ const std::vector<std::pair<std::string, GradientMethod>> gradients{
 
 }  // namespace
 
-void read_pressure(TableReader& r, Case& c) {
+template <int Dim>
+void read_pressure(TableReader& r, Case<Dim>& c) {
   auto& step = c.run.step;
   std::optional<std::string> scheme;
   if (r.has("scheme")) {
@@ -104,6 +105,9 @@ void read_pressure(TableReader& r, Case& c) {
   step.solver.max_iterations = static_cast<Index>(r.integer("max_iterations", 4000, between(1, 1e7)));
 }
 
+template void read_pressure<2>(TableReader&, Case<2>&);
+template void read_pressure<3>(TableReader&, Case<3>&);
+
 }  // namespace io
 
 using namespace io;
@@ -115,7 +119,7 @@ constexpr double kMaxParticles = 2e7;
 
 /// An upper bound of the particles a geometry makes at spacing l0: its fluid blocks and the boxes around its
 /// bodies by area, its walls by length and layers (overlaps counted twice).
-double estimated_particles(const Geometry& g, Real l0) {
+double estimated_particles(const Geometry<2>& g, Real l0) {
   double n = 0;
   for (const auto& f : g.fluid) n += ((f.upper - f.lower).array() / l0 + 1).abs().prod();
   for (const auto& w : g.walls) {
@@ -133,9 +137,30 @@ double estimated_particles(const Geometry& g, Real l0) {
   return n;
 }
 
+/// The same for a 3D geometry: its fluid boxes by volume, its walls by the volume of their layers.
+double estimated_particles(const Geometry<3>& g, Real l0) {
+  double n = 0;
+  for (const auto& f : g.fluid) n += ((f.upper - f.lower).array() / l0 + 1).abs().prod();
+  for (const auto& w : g.walls) {
+    const double layers = w.wall_layers + w.dummy_layers;
+    const Vec<3> outer = (w.upper - w.lower).array().abs() / l0 + 2 * layers + 1;
+    n += w.obstacle ? ((w.upper - w.lower).array().abs() / l0 + 1).prod()
+                    : outer.prod() - (outer.array() - 2 * layers).prod();
+  }
+  return n;
+}
+
+/// "(x, y)" or "(x, y, z)" with 6 significant digits.
+template <int Dim>
+std::string point_text(const Vec<Dim>& x) {
+  std::string text = "(";
+  for (int d = 0; d < Dim; ++d) text += fmt::format("{}{:.6g}", d ? ", " : "", x[d]);
+  return text + ")";
+}
+
 }  // namespace
 
-Case load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+AnyCase load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   std::error_code error;
   if (std::filesystem::is_directory(file, error))
     throw InputError(file.string(), "is a folder, not a case file");
@@ -147,29 +172,21 @@ Case load_case(const std::filesystem::path& file, const std::vector<std::string>
   return load_case_text(text.str(), file, overrides);
 }
 
-Case load_case_text(std::string_view text, const std::filesystem::path& file,
-                    const std::vector<std::string>& overrides) {
-  toml::table root;
-  try {
-    root = toml::parse(text, file.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(file.string(), fmt::format("line {}, column {}: {}", e.source().begin.line,
-                                                e.source().begin.column, e.description()));
-  }
-  Problems problems;
-  for (const auto& o : overrides) apply_override(root, o, problems);
-  if (!problems.empty()) throw InputError(problems);
+namespace {
 
-  Case c;
+/// The case of dimension Dim from its parsed (and overridden) file: the sections read in order, every
+/// problem collected, then the particles built and what depends on them checked.
+template <int Dim>
+Case<Dim> read_case(toml::table& root, const std::filesystem::path& file) {
+  Problems problems;
+  Case<Dim> c;
   c.source = file;
   TableReader top(root, "", problems);
   {
     TableReader r = top.table("case");
     c.name = r.text("name", file.stem().string());
     c.description = r.text("description", "");
-    c.dimension = static_cast<int>(r.integer("dimension", 2, between(2, 3)));
-    if (c.dimension == 3)
-      r.problem("dimension", "3D cases are not supported yet: the geometry builders are 2D");
+    r.integer("dimension", 2, between(2, 3));
     r.finish();
   }
   auto& step = c.run.step;
@@ -191,8 +208,9 @@ Case load_case_text(std::string_view text, const std::filesystem::path& file,
     TableReader r = top.table("fluid");
     step.density = r.number("density", 1000.0, positive);
     step.kinematic_viscosity = r.number("kinematic_viscosity", 1e-6, non_negative);
-    const auto g = r.numbers("gravity", 2, std::vector<Real>{0.0, -9.81});
-    step.gravity = Vec<2>(g[0], g[1]);
+    Vec<Dim> down = Vec<Dim>::Zero();
+    down[Dim - 1] = -9.81;
+    step.gravity = r.point<Dim>("gravity", down);
     r.finish();
   }
   {
@@ -239,11 +257,11 @@ Case load_case_text(std::string_view text, const std::filesystem::path& file,
                                             {{"zero", SurfacePressure::zero},
                                              {"extrapolated", SurfacePressure::extrapolated},
                                              {"hydrostatic", SurfacePressure::hydrostatic}});
-    fs.beta = r.number("beta", c.dimension == 3 ? 0.98 : 0.97, Range{0, 1, true, false});
+    fs.beta = r.number("beta", Dim == 3 ? 0.98 : 0.97, Range{0, 1, true, false});
     fs.npcd_delta = r.number("npcd_delta", 0.2, positive);
     fs.npcd_min_density = r.number("npcd_min_density", 0.9, between(0, 1));
     fs.npcd_min_neighbors =
-        static_cast<Index>(r.integer("npcd_min_neighbors", c.dimension == 3 ? 22 : 8, between(1, 1000)));
+        static_cast<Index>(r.integer("npcd_min_neighbors", Dim == 3 ? 22 : 8, between(1, 1000)));
     r.finish();
   }
   {
@@ -276,13 +294,13 @@ Case load_case_text(std::string_view text, const std::filesystem::path& file,
     s.relaxation_time = r.number("relaxation_time", s.duration > 0 ? s.duration / 10 : 0.01, positive);
     r.finish();
   }
-  std::optional<Vec<2>> domain_lower, domain_upper;
+  std::optional<Vec<Dim>> domain_lower, domain_upper;
   std::optional<Real> speed_bound, max_speed;
   Real margin = 0;
   {
     TableReader r = top.table("domain");
-    if (r.has("min")) domain_lower = r.point("min", std::nullopt);
-    if (r.has("max")) domain_upper = r.point("max", std::nullopt);
+    if (r.has("min")) domain_lower = r.point<Dim>("min", std::nullopt);
+    if (r.has("max")) domain_upper = r.point<Dim>("max", std::nullopt);
     if (r.has("speed_bound")) speed_bound = r.number("speed_bound", std::nullopt, positive);
     if (r.has("max_speed")) max_speed = r.number("max_speed", std::nullopt, positive);
     margin = r.number("margin", 0.5, non_negative);
@@ -302,18 +320,25 @@ Case load_case_text(std::string_view text, const std::filesystem::path& file,
   read_geometry(top.table("geometry"), c);
   {
     std::set<std::string> names;
-    for (auto& b : top.tables("body")) read_body(b, c, names);
+    for (auto& b : top.tables("body")) {
+      if constexpr (Dim == 2)
+        read_body(b, c, names);
+      else
+        b.problem("",
+                  "floating bodies are 2D only so far (3D bodies come with the six-degree-of-freedom "
+                  "step): remove the [[body]] tables or set case.dimension = 2");
+    }
   }
   {
     std::set<std::string> names;
     for (auto& z : top.tables("damping_zone")) {
-      DampingZone<2> zone;
+      DampingZone<Dim> zone;
       if (z.has("name")) {
         zone.name = z.text("name", std::nullopt);
         check_name(z, zone.name, names, "damping zone");
       }
-      zone.start = z.point("start", std::nullopt);
-      zone.end = z.point("end", std::nullopt);
+      zone.start = z.point<Dim>("start", std::nullopt);
+      zone.end = z.point<Dim>("end", std::nullopt);
       if (z.has("start") && z.has("end") && !((zone.end - zone.start).norm() > 0))
         z.problem("end", "must differ from start (the zone runs from start to end)");
       zone.rate = z.number("rate", 10.0, positive);
@@ -347,39 +372,42 @@ Case load_case_text(std::string_view text, const std::filesystem::path& file,
     const auto uniform = [&] { return static_cast<Real>(random() >> 11) * 0x1.0p-53 * 2 - 1; };
     for (Index i = 0; i < c.particles.size(); ++i)
       if (c.particles.kind[i] == ParticleKind::fluid)
-        for (int d = 0; d < 2; ++d) c.particles.position[i][d] += jitter * uniform();
+        for (int d = 0; d < Dim; ++d) c.particles.position[i][d] += jitter * uniform();
   }
   for (std::size_t b = 0; b < c.bodies.size(); ++b)
     for (Index i = 0; i < c.particles.size(); ++i)
       c.bodies[b].particles += c.particles.kind[i] == ParticleKind::rigid && c.particles.group[i] == Index(b);
-  Vec<2> lower = Vec<2>::Constant(INFINITY), upper = Vec<2>::Constant(-INFINITY);
+  Vec<Dim> lower = Vec<Dim>::Constant(INFINITY), upper = Vec<Dim>::Constant(-INFINITY);
   for (const auto& x : c.particles.position) lower = lower.cwiseMin(x), upper = upper.cwiseMax(x);
-  const Vec<2> extent = (upper - lower).cwiseMax(Vec<2>::Constant(l0));
+  const Vec<Dim> extent = (upper - lower).cwiseMax(Vec<Dim>::Constant(l0));
   c.run.domain.lower = domain_lower.value_or(lower - margin * extent);
   c.run.domain.upper = domain_upper.value_or(upper + margin * extent);
   for (const auto& x : c.particles.position)
     if ((x.array() < c.run.domain.lower.array()).any() || (x.array() > c.run.domain.upper.array()).any()) {
       problems.push_back(
-          {"domain", fmt::format("particle at ({:.6g}, {:.6g}) m starts outside the domain", x[0], x[1])});
+          {"domain", fmt::format("particle at {} m starts outside the domain", point_text<Dim>(x))});
       break;
     }
-  const auto inside = [&](const Vec<2>& x) {
+  const auto inside = [&](const Vec<Dim>& x) {
     return (x.array() >= c.run.domain.lower.array()).all() && (x.array() <= c.run.domain.upper.array()).all();
   };
   for (std::size_t k = 0; k < c.run.sensors.size(); ++k) {
     const auto& kind = c.run.sensors[k].kind;
-    std::optional<std::pair<std::string, Vec<2>>> where;
-    if (const auto* probe = std::get_if<PressureProbe<2>>(&kind))
+    std::optional<std::pair<std::string, Vec<Dim>>> where;
+    if (const auto* probe = std::get_if<PressureProbe<Dim>>(&kind))
       where = probe->is_box ? std::pair{std::string("min"), probe->lower}
                             : std::pair{std::string("position"), probe->center};
-    if (const auto* gauge = std::get_if<WaterLevelGauge<2>>(&kind))
-      where = std::pair{std::string("x"), Vec<2>(gauge->position[0], c.run.domain.lower[1])};
+    if (const auto* gauge = std::get_if<WaterLevelGauge<Dim>>(&kind)) {
+      Vec<Dim> foot = gauge->position;
+      foot[Dim - 1] = c.run.domain.lower[Dim - 1];
+      where = std::pair{std::string(Dim == 2 ? "x" : "position"), foot};
+    }
     if (where && !inside(where->second))
       problems.push_back({fmt::format("sensor[{}].{}", k, where->first), "lies outside the domain"});
   }
   // the wall sensors' particles, from the particles as built
   for (std::size_t k = 0; k < c.run.sensors.size(); ++k)
-    if (const std::string why = prepare<2>(c.run.sensors[k], c.particles, c.run.walls, l0); !why.empty())
+    if (const std::string why = prepare<Dim>(c.run.sensors[k], c.particles, c.run.walls, l0); !why.empty())
       problems.push_back({fmt::format("sensor[{}]", k), why});
   // what each sensor reads, and those dry at the start (a probe above the still water is, a probe on the
   // dry side of a wall always is)
@@ -387,7 +415,8 @@ Case load_case_text(std::string_view text, const std::filesystem::path& file,
     for (std::size_t k = 0; k < c.run.sensors.size(); ++k) {
       const auto& sensor = c.run.sensors[k];
       SensorFacts facts{sensor.name, std::string(unit_of(sensor)),
-                        describe<2>(sensor, c.run.walls, c.run.bodies), fluid_in_region(sensor, c.particles)};
+                        describe<Dim>(sensor, c.run.walls, c.run.bodies),
+                        fluid_in_region(sensor, c.particles)};
       if (facts.fluid_at_start == 0)
         c.notes.push_back(
             {fmt::format("sensor[{}]", k),
@@ -395,8 +424,8 @@ Case load_case_text(std::string_view text, const std::filesystem::path& file,
                  "'{}' is dry at t = 0: no fluid in the region it reads ({}); it reads {} until water "
                  "reaches it{}",
                  sensor.name, facts.place,
-                 std::holds_alternative<WaterLevelGauge<2>>(sensor.kind) ? "nan" : "0",
-                 std::holds_alternative<WallPressureProbe<2>>(sensor.kind)
+                 std::holds_alternative<WaterLevelGauge<Dim>>(sensor.kind) ? "nan" : "0",
+                 std::holds_alternative<WallPressureProbe<Dim>>(sensor.kind)
                      ? " (a face behind a wave maker, or the wrong face, stays dry: normal = [nx, ny] "
                        "chooses the face)"
                      : "")});
@@ -419,14 +448,16 @@ Case load_case_text(std::string_view text, const std::filesystem::path& file,
                step.source.c_s, l0, 1e3 * delta_t, l0 / 5e-3)});
   }
   // the wave makers' motions against the tank, over the whole run
-  for (auto& problem : check_wall_motions(c.particles, c.run.walls, c.run.time.end, l0))
-    problems.push_back(std::move(problem));
+  if constexpr (Dim == 2)
+    for (auto& problem : check_wall_motions(c.particles, c.run.walls, c.run.time.end, l0))
+      problems.push_back(std::move(problem));
   // the speed bound: three times the free-fall speed over the height of the water, sqrt(2 g H)
   {
     Real low = INFINITY, high = -INFINITY;
     for (Index i = 0; i < c.particles.size(); ++i)
       if (c.particles.kind[i] == ParticleKind::fluid)
-        low = std::min(low, c.particles.position[i][1]), high = std::max(high, c.particles.position[i][1]);
+        low = std::min(low, c.particles.position[i][Dim - 1]),
+        high = std::max(high, c.particles.position[i][Dim - 1]);
     const Real height = high > low ? high - low + l0 : l0;
     const Real free_fall = std::sqrt(2 * step.gravity.norm() * height);
     c.run.domain.speed_bound = speed_bound.value_or(free_fall > 0 ? 3 * free_fall : INFINITY);
@@ -437,8 +468,8 @@ Case load_case_text(std::string_view text, const std::filesystem::path& file,
   }
   {
     TableReader r = top.table("domain");
-    r.set_point("min", c.run.domain.lower);
-    r.set_point("max", c.run.domain.upper);
+    r.set_point<Dim>("min", c.run.domain.lower);
+    r.set_point<Dim>("max", c.run.domain.upper);
     r.set("speed_bound", c.run.domain.speed_bound);
     r.set("max_speed", c.run.domain.max_speed);
   }
@@ -450,6 +481,29 @@ Case load_case_text(std::string_view text, const std::filesystem::path& file,
   c.resolved_toml = toml_text.str();
   c.resolved_json = json_text.str();
   return c;
+}
+
+}  // namespace
+
+AnyCase load_case_text(std::string_view text, const std::filesystem::path& file,
+                       const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(file.string(), fmt::format("line {}, column {}: {}", e.source().begin.line,
+                                                e.source().begin.column, e.description()));
+  }
+  Problems problems;
+  for (const auto& o : overrides) apply_override(root, o, problems);
+  if (!problems.empty()) throw InputError(problems);
+  // the dimension first: it chooses the reader of every section below (its range is checked there)
+  long long dimension = 2;
+  if (const auto* section = root["case"].as_table())
+    if (const auto* value = section->get("dimension"); value != nullptr && value->is_integer())
+      dimension = *value->value<long long>();
+  if (dimension == 3) return read_case<3>(root, file);
+  return read_case<2>(root, file);
 }
 
 }  // namespace mps

@@ -22,12 +22,17 @@ inline void check_name(TableReader& r, const std::string& name, std::set<std::st
 }
 
 /// [pressure]: the scheme by name or by parts, its coefficients and the linear solver.
-void read_pressure(TableReader& r, Case& c);
+template <int Dim>
+void read_pressure(TableReader& r, Case<Dim>& c);
 /// One [[sensor]] table; `names` collects the sensor names so far (they must be unique).
-void read_sensor(TableReader r, Case& c, std::set<std::string>& names);
+void read_sensor(TableReader r, Case<2>& c, std::set<std::string>& names);
+/// One [[sensor]] table of a 3D case: the sensors that have a 3D form so far.
+void read_sensor(TableReader r, Case<3>& c, std::set<std::string>& names);
 /// [geometry]: the fluid blocks and the walls.
-void read_geometry(TableReader g, Case& c);
+void read_geometry(TableReader g, Case<2>& c);
+/// [geometry] of a 3D case: fluid boxes, box tanks and box obstacles.
+void read_geometry(TableReader g, Case<3>& c);
 /// One [[body]] table (after [geometry] and [fluid]); `names` collects the body names so far.
-void read_body(TableReader r, Case& c, std::set<std::string>& names);
+void read_body(TableReader r, Case<2>& c, std::set<std::string>& names);
 
 }  // namespace mps::io

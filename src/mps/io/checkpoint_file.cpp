@@ -59,7 +59,8 @@ std::string files_fingerprint(const std::vector<fs::path>& files) {
   return hex(h);
 }
 
-std::uint64_t particles_fingerprint(const ParticleSet<2>& p) {
+template <int Dim>
+std::uint64_t particles_fingerprint(const ParticleSet<Dim>& p) {
   std::uint64_t h = fingerprint("");
   const auto add = [&](const auto& values) {
     h = fingerprint(
@@ -70,6 +71,8 @@ std::uint64_t particles_fingerprint(const ParticleSet<2>& p) {
   add(p.group);
   return h;
 }
+template std::uint64_t particles_fingerprint<2>(const ParticleSet<2>&);
+template std::uint64_t particles_fingerprint<3>(const ParticleSet<3>&);
 
 std::string encode_checkpoint(const Checkpoint& c) {
   StateWriter w;

@@ -69,6 +69,7 @@ std::string executable_fingerprint();
 /// Of the contents of the files, in order, as hex; a missing file counts as empty.
 std::string files_fingerprint(const std::vector<std::filesystem::path>& files);
 /// Of the particles' positions, kinds and groups as a case builds them.
-std::uint64_t particles_fingerprint(const ParticleSet<2>& p);
+template <int Dim>
+std::uint64_t particles_fingerprint(const ParticleSet<Dim>& p);
 
 }  // namespace mps

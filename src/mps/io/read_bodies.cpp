@@ -39,7 +39,7 @@ std::string first_crossing(const std::vector<Vec<2>>& points) {
 
 }  // namespace
 
-void read_body(TableReader r, Case& c, std::set<std::string>& names) {
+void read_body(TableReader r, Case<2>& c, std::set<std::string>& names) {
   const std::size_t k = c.run.bodies.size();
   RigidBody<2> body;
   body.key = fmt::format("body[{}]", k);

@@ -41,7 +41,7 @@ std::string first_move(const Wall<2>& wall, Real end) {
 
 /// The [geometry.wall.motion] table of wall k: a translation or a rotation by a sine, a target wave or a
 /// series.
-void read_motion(TableReader m, Case& c, Wall<2>& wall, std::size_t k) {
+void read_motion(TableReader m, Case<2>& c, Wall<2>& wall, std::size_t k) {
   const Real l0 = c.run.step.spacing > 0 ? c.run.step.spacing : 1;
   WallMotion<2> motion;
   WaveMakerFacts facts;
@@ -222,7 +222,7 @@ void read_motion(TableReader m, Case& c, Wall<2>& wall, std::size_t k) {
 
 }  // namespace
 
-void read_geometry(TableReader g, Case& c) {
+void read_geometry(TableReader g, Case<2>& c) {
   auto fluid = g.tables("fluid");
   if (fluid.empty()) g.problem("fluid", "missing: a case needs at least one [[geometry.fluid]] block");
   for (auto& f : fluid) {
@@ -277,6 +277,116 @@ void read_geometry(TableReader g, Case& c) {
     w.finish();
     c.run.walls.push_back(std::move(surface));
     c.geometry.walls.push_back(line);
+  }
+  g.finish();
+}
+
+}  // namespace mps::io
+
+namespace mps::io {
+
+namespace {
+
+/// The faces of a 3D box wall, each with its normal into the fluid: a tank's floor and four sides (open at
+/// the top), an obstacle's top, four sides and (unless it rests on the floor) its bottom.
+std::vector<WallFace> box_faces(const WallBox& b, bool with_bottom) {
+  const Vec<3> L = b.lower, U = b.upper, e = U - L;
+  const Vec<3> ex(e[0], 0, 0), ey(0, e[1], 0), ez(0, 0, e[2]);
+  const Real s = b.obstacle ? -1 : 1;  // a tank's normals point inwards, an obstacle's outwards
+  std::vector<WallFace> faces{
+      {L, ey, ez, Vec<3>(s, 0, 0)},
+      {Vec<3>(U[0], L[1], L[2]), ey, ez, Vec<3>(-s, 0, 0)},
+      {L, ex, ez, Vec<3>(0, s, 0)},
+      {Vec<3>(L[0], U[1], L[2]), ex, ez, Vec<3>(0, -s, 0)},
+  };
+  if (b.obstacle) {
+    faces.push_back({Vec<3>(L[0], L[1], U[2]), ex, ey, Vec<3>(0, 0, 1)});
+    if (with_bottom) faces.push_back({L, ex, ey, Vec<3>(0, 0, -1)});
+  } else {
+    faces.push_back({L, ex, ey, Vec<3>(0, 0, 1)});
+  }
+  return faces;
+}
+
+}  // namespace
+
+void read_geometry(TableReader g, Case<3>& c) {
+  const Real l0 = c.run.step.spacing > 0 ? c.run.step.spacing : 1;
+  auto fluid = g.tables("fluid");
+  if (fluid.empty()) g.problem("fluid", "missing: a case needs at least one [[geometry.fluid]] block");
+  for (auto& f : fluid) {
+    f.choice<int>("type", "box", {{"box", 0}});
+    FluidBox<3> block{f.point<3>("min", std::nullopt), f.point<3>("max", std::nullopt),
+                      f.boolean("clip_to_walls", false)};
+    if ((block.upper.array() <= block.lower.array()).any())
+      f.problem("max", "must be greater than min in every component");
+    f.finish();
+    c.geometry.fluid.push_back(block);
+  }
+  std::set<std::string> wall_names;
+  auto walls = g.tables("wall");
+  std::vector<bool> good(walls.size(), true);
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    auto& w = walls[k];
+    Wall<3> surface;
+    surface.key = fmt::format("geometry.wall[{}]", k);
+    if (w.has("name")) {
+      surface.name = w.text("name", std::nullopt);
+      check_name(w, surface.name, wall_names, "wall");
+    }
+    enum class Shape { box, obstacle, polyline };
+    const Shape shape =
+        w.choice<Shape>("type", std::nullopt,
+                        {{"box", Shape::box}, {"obstacle", Shape::obstacle}, {"polyline", Shape::polyline}});
+    WallBox box;
+    box.wall_layers = static_cast<int>(w.integer("wall_layers", 1, between(1, 10)));
+    box.dummy_layers = static_cast<int>(w.integer("dummy_layers", 2, between(0, 10)));
+    if (shape == Shape::polyline) {
+      w.problem("type",
+                "a 3D case's walls are boxes (type = \"box\", a tank open at the top) and obstacles "
+                "(type = \"obstacle\") so far");
+      w.ignore_the_rest();
+      good[k] = false;
+    } else {
+      box.obstacle = shape == Shape::obstacle;
+      box.lower = w.point<3>("min", std::nullopt);
+      box.upper = w.point<3>("max", std::nullopt);
+      if ((box.upper.array() <= box.lower.array()).any()) {
+        w.problem("max", "must be greater than min in every component");
+        good[k] = false;
+      }
+      if (!box.obstacle && !w.boolean("open_top", true))
+        w.problem("open_top", "a 3D tank is open at the top so far (open_top = true)");
+      if (box.obstacle) w.elsewhere("open_top", "type = \"box\" (a tank)");
+      if (w.has("motion")) {
+        w.problem("motion", "moving walls (wave makers) are 2D only so far");
+        w.ignore_the_rest();
+      }
+      w.finish();
+    }
+    box.label = surface.label();
+    c.run.walls.push_back(std::move(surface));
+    c.geometry.walls.push_back(box);
+  }
+  // each obstacle inside a tank, standing on its floor or above it
+  for (std::size_t k = 0; k < c.geometry.walls.size(); ++k) {
+    const WallBox& b = c.geometry.walls[k];
+    if (!good[k]) continue;
+    bool on_floor = false, inside = false, any_tank = false;
+    for (std::size_t t = 0; t < c.geometry.walls.size(); ++t) {
+      const WallBox& tank = c.geometry.walls[t];
+      if (tank.obstacle || !good[t]) continue;
+      any_tank = true;
+      on_floor = on_floor || std::abs(b.lower[2] - tank.lower[2]) <= l0 / 2;
+      inside = inside || ((b.lower.array() >= tank.lower.array() - l0 / 2).all() &&
+                          (b.upper.head<2>().array() <= tank.upper.head<2>().array() + l0 / 2).all());
+    }
+    if (b.obstacle && any_tank && !inside)
+      walls[k].problem("min",
+                       fmt::format("the obstacle {} does not lie inside a tank's walls (min to max within "
+                                   "a tank's, in x and y, and not below its floor)",
+                                   c.run.walls[k].label()));
+    c.run.walls[k].faces = box_faces(b, !(b.obstacle && on_floor));
   }
   g.finish();
 }

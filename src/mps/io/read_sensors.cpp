@@ -15,20 +15,23 @@ namespace mps::io {
 
 namespace {
 
-/// A direction given as [x, y]: its unit vector (a zero one is refused).
-Vec<2> direction(TableReader& r, std::string_view key) {
-  const Vec<2> v = r.point(key, std::nullopt);
+/// A direction given as [x, y(, z)]: its unit vector (a zero one is refused).
+template <int Dim>
+Vec<Dim> direction(TableReader& r, std::string_view key) {
+  const Vec<Dim> v = r.point<Dim>(key, std::nullopt);
   if (!(v.norm() > 0)) {
     r.problem(key, "must not be zero");
-    return Vec<2>::UnitX();
+    return Vec<Dim>::UnitX();
   }
   return v.normalized();
 }
 
-}  // namespace
-
-void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
-  Sensor<2> s;
+/// One [[sensor]] table of a case of either dimension; the keys that differ: a gauge's place (x in 2D,
+/// position = [x, y] in 3D), a wall probe's (its height in 2D, a point of the face in 3D), a wall force's
+/// components (fx, fy, moment in 2D; fx, fy, fz, mx, my, mz in 3D); body sensors are 2D only.
+template <int Dim>
+void read_any_sensor(TableReader r, Case<Dim>& c, std::set<std::string>& names) {
+  Sensor<Dim> s;
   const Real l0 = c.run.step.spacing;
   s.name = r.text("name", std::nullopt);
   if (r.has("name")) {
@@ -71,7 +74,7 @@ void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
   };
   switch (type) {
     case Type::pressure: {
-      PressureProbe<2> probe;
+      PressureProbe<Dim> probe;
       const bool disc = r.has("position"), box = r.has("min") || r.has("max");
       if (disc == box) {
         r.problem("position", "give either position (with radius) for a disc or min and max for a box");
@@ -79,11 +82,11 @@ void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
       }
       probe.is_box = box;
       if (disc) {
-        probe.center = r.point("position", std::nullopt);
+        probe.center = r.point<Dim>("position", std::nullopt);
         probe.radius = r.number("radius", 2.0 * l0, positive);
       } else {
-        probe.lower = r.point("min", std::nullopt);
-        probe.upper = r.point("max", std::nullopt);
+        probe.lower = r.point<Dim>("min", std::nullopt);
+        probe.upper = r.point<Dim>("max", std::nullopt);
         if ((probe.upper.array() <= probe.lower.array()).any())
           r.problem("max", "must be greater than min in every component");
       }
@@ -91,8 +94,13 @@ void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
       break;
     }
     case Type::water_level: {
-      WaterLevelGauge<2> g;
-      g.position[0] = r.number("x", std::nullopt);
+      WaterLevelGauge<Dim> g;
+      if constexpr (Dim == 2) {
+        g.position[0] = r.number("x", std::nullopt);
+      } else {
+        const auto xy = r.numbers("position", 2, std::nullopt);
+        g.position[0] = xy[0], g.position[1] = xy[1];
+      }
       g.half_width = r.number("half_width", l0, positive);
       g.max_gap = r.number("max_gap", 2.0 * l0, positive);
       g.datum = r.number("datum", 0.0);
@@ -100,9 +108,9 @@ void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
       break;
     }
     case Type::front: {
-      FrontSensor<2> f;
-      f.origin = r.point("origin", Vec<2>::Zero());
-      const Vec<2> d = r.point("direction", Vec<2>::UnitX());
+      FrontSensor<Dim> f;
+      f.origin = r.point<Dim>("origin", Vec<Dim>::Zero());
+      const Vec<Dim> d = r.point<Dim>("direction", Vec<Dim>::UnitX());
       if (!(d.norm() > 0))
         r.problem("direction", "must not be zero");
       else
@@ -115,39 +123,59 @@ void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
       break;
     }
     case Type::wall_pressure: {
-      WallPressureProbe<2> probe;
+      WallPressureProbe<Dim> probe;
       probe.wall = wall_index();
-      probe.height = r.number("height", std::nullopt);
+      if constexpr (Dim == 2)
+        probe.height = r.number("height", std::nullopt);
+      else
+        probe.point = r.point<Dim>("point", std::nullopt);
       probe.radius = r.number("radius", 1.5 * l0, positive);
-      if (r.has("normal")) probe.normal = direction(r, "normal");
+      if (r.has("normal")) probe.normal = direction<Dim>(r, "normal");
       s.kind = probe;
       break;
     }
     case Type::wall_force: {
-      WallForce<2> force;
+      using Component = typename WallForce<Dim>::Component;
+      WallForce<Dim> force;
       force.wall = wall_index();
-      force.component = r.choice<WallForce<2>::Component>("component", std::nullopt,
-                                                          {{"fx", WallForce<2>::Component::fx},
-                                                           {"fy", WallForce<2>::Component::fy},
-                                                           {"moment", WallForce<2>::Component::moment}});
+      if constexpr (Dim == 2)
+        force.component = r.choice<Component>(
+            "component", std::nullopt,
+            {{"fx", Component::fx}, {"fy", Component::fy}, {"moment", Component::moment}});
+      else
+        force.component = r.choice<Component>("component", std::nullopt,
+                                              {{"fx", Component::fx},
+                                               {"fy", Component::fy},
+                                               {"fz", Component::fz},
+                                               {"mx", Component::mx},
+                                               {"my", Component::my},
+                                               {"mz", Component::moment}});
       // the moment's point, at rest: by default the wall's lowest surface point (a wall's foot, a flap's
       // hinge)
-      Vec<2> foot = Vec<2>::Zero();
+      Vec<Dim> foot = Vec<Dim>::Zero();
       // (a wall whose points were refused has none: its problem is reported already)
       if (force.wall >= 0 && !c.run.walls[force.wall].points.empty()) {
         const auto& points = c.run.walls[force.wall].points;
-        foot = *std::min_element(points.begin(), points.end(),
-                                 [](const Vec<2>& a, const Vec<2>& b) { return a[1] < b[1]; });
+        foot = *std::min_element(points.begin(), points.end(), [](const Vec<Dim>& a, const Vec<Dim>& b) {
+          return a[Dim - 1] < b[Dim - 1];
+        });
         if (c.run.walls[force.wall].motion &&
-            c.run.walls[force.wall].motion->kind == WallMotion<2>::Kind::rotation)
+            c.run.walls[force.wall].motion->kind == WallMotion<Dim>::Kind::rotation)
           foot = c.run.walls[force.wall].motion->hinge;
       }
-      force.about = r.point("about", foot);
-      if (r.has("normal")) force.faces = direction(r, "normal");
+      if constexpr (Dim == 3)  // 3D: the lowest corner of the wall's bounding box
+        if (force.wall >= 0) foot = bounding_box(c.run.walls[force.wall]).first;
+      force.about = r.point<Dim>("about", foot);
+      if (r.has("normal")) force.faces = direction<Dim>(r, "normal");
       s.kind = force;
       break;
     }
     case Type::body: {
+      if constexpr (Dim == 3) {
+        r.problem("type", "body sensors are 2D only so far, as floating bodies are");
+        r.ignore_the_rest();
+        return;
+      }
       BodySensor b;
       const std::string name = r.text("body", std::nullopt);
       for (std::size_t k = 0; k < c.run.bodies.size(); ++k)
@@ -179,6 +207,16 @@ void read_sensor(TableReader r, Case& c, std::set<std::string>& names) {
   }
   r.finish();
   c.run.sensors.push_back(std::move(s));
+}
+
+}  // namespace
+
+void read_sensor(TableReader r, Case<2>& c, std::set<std::string>& names) {
+  read_any_sensor<2>(std::move(r), c, names);
+}
+
+void read_sensor(TableReader r, Case<3>& c, std::set<std::string>& names) {
+  read_any_sensor<3>(std::move(r), c, names);
 }
 
 }  // namespace mps::io

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <fmt/format.h>
@@ -175,11 +176,15 @@ class TableReader {
     return out;
   }
 
-  Vec<2> point(std::string_view key, std::optional<Vec<2>> fallback) {
+  /// A point or vector of `Dim` numbers [x, y(, z)].
+  template <int Dim = 2>
+  Vec<Dim> point(std::string_view key, std::type_identity_t<std::optional<Vec<Dim>>> fallback) {
     std::optional<std::vector<Real>> f;
-    if (fallback) f = std::vector<Real>{(*fallback)[0], (*fallback)[1]};
-    const auto v = numbers(key, 2, f);
-    return {v[0], v[1]};
+    if (fallback) f = std::vector<Real>(fallback->data(), fallback->data() + Dim);
+    const auto v = numbers(key, Dim, f);
+    Vec<Dim> out;
+    for (int d = 0; d < Dim; ++d) out[d] = v[d];
+    return out;
   }
 
   /// An array of at least `min_size` points [[x, y], ...].
@@ -318,10 +323,10 @@ class TableReader {
   void set_integer(std::string_view key, long long value) {
     table_->insert_or_assign(key, static_cast<int64_t>(value));
   }
-  void set_point(std::string_view key, const Vec<2>& v) {
+  template <int Dim>
+  void set_point(std::string_view key, const Vec<Dim>& v) {
     toml::array a;
-    a.push_back(v[0]);
-    a.push_back(v[1]);
+    for (int d = 0; d < Dim; ++d) a.push_back(v[d]);
     table_->insert_or_assign(key, std::move(a));
   }
 

@@ -90,7 +90,7 @@ struct WallPressureProbe {
 /// end wall of a box-shaped tank).
 template <int Dim>
 struct WallForce {
-  enum class Component { fx, fy, moment };
+  enum class Component { fx, fy, moment, fz, mx, my };  ///< moment: about z (the 2D moment; mz in 3D)
   std::int32_t wall = -1;
   Component component = Component::fx;
   Vec<Dim> about = Vec<Dim>::Zero();      ///< x_ref at rest [m] (the moment)
@@ -142,7 +142,11 @@ std::string_view unit_of(const Sensor<Dim>& sensor) {
                         [](const FluidSpeedSensor&) -> std::string_view { return "m/s"; },
                         [](const WallPressureProbe<Dim>&) -> std::string_view { return "Pa"; },
                         [](const WallForce<Dim>& f) -> std::string_view {
-                          return f.component == WallForce<Dim>::Component::moment ? "N m/m" : "N/m";
+                          using C = typename WallForce<Dim>::Component;
+                          const bool moment =
+                              f.component == C::moment || f.component == C::mx || f.component == C::my;
+                          if constexpr (Dim == 3) return moment ? "N m" : "N";
+                          return moment ? "N m/m" : "N/m";
                         },
                         [](const BodySensor& b) -> std::string_view {
                           switch (b.quantity) {
@@ -168,16 +172,114 @@ std::string_view unit_of(const Sensor<Dim>& sensor) {
                     sensor.kind);
 }
 
+namespace detail {
+/// "(x, y, z)" with 4 significant digits.
+inline std::string vec_text(const Vec<3>& v) {
+  return fmt::format("({:.4g}, {:.4g}, {:.4g})", v[0], v[1], v[2]);
+}
+}  // namespace detail
+
+/// `prepare` for a 3D case: a wall probe's face (the faces within l0 / 2 of its point, one chosen by
+/// `normal` when several are) and particles; a wall force's first-layer particles with the face each stands
+/// behind (the nearest one it projects onto), its normal and its share of the face's area.
+inline std::string prepare_3d(Sensor<3>& sensor, const ParticleSet<3>& p, std::span<const Wall<3>> walls,
+                              Real l0) {
+  const Real near = std::cos(3.14159265358979323846 / 4);  // a normal within 45 degrees
+  const auto on_first_layer = [&](Index i, std::int32_t wall) {
+    return p.kind[i] == ParticleKind::wall && p.group[i] == wall &&
+           distance_to(walls[wall], p.position[i]) < l0;
+  };
+  if (auto* probe = std::get_if<WallPressureProbe<3>>(&sensor.kind)) {
+    const Wall<3>& w = walls[probe->wall];
+    std::vector<std::size_t> faces;
+    for (std::size_t f = 0; f < w.faces.size(); ++f)
+      if ((w.faces[f].nearest(probe->point) - probe->point).norm() <= l0 / 2) faces.push_back(f);
+    if (faces.empty())
+      return fmt::format("its point {} m is not on a face of wall {} (none within l0 / 2)",
+                         detail::vec_text(probe->point), w.label());
+    const auto list = [&] {
+      std::string text;
+      for (std::size_t f : faces)
+        text += fmt::format("{}normal into the fluid {}", text.empty() ? "" : "; ",
+                            detail::vec_text(w.faces[f].normal));
+      return text;
+    };
+    std::size_t chosen = faces[0];
+    if (probe->normal) {
+      for (std::size_t f : faces)
+        if (w.faces[f].normal.dot(*probe->normal) > w.faces[chosen].normal.dot(*probe->normal)) chosen = f;
+      if (!(w.faces[chosen].normal.dot(*probe->normal) > near))
+        return fmt::format(
+            "no face of wall {} at {} m has its normal within 45 degrees of normal = {}: its faces there: {}",
+            w.label(), detail::vec_text(probe->point), detail::vec_text(*probe->normal), list());
+    } else if (faces.size() > 1) {
+      return fmt::format(
+          "{} faces of wall {} meet at {} m ({}): choose one with normal = [nx, ny, nz], its normal "
+          "into the fluid",
+          faces.size(), w.label(), detail::vec_text(probe->point), list());
+    }
+    probe->point = w.faces[chosen].nearest(probe->point);
+    probe->face_normal = w.faces[chosen].normal;
+    probe->face = chosen;
+    probe->height = probe->point[2];
+    probe->is_member.assign(p.size(), 0);
+    probe->members = 0;
+    for (Index i = 0; i < p.size(); ++i)
+      if (on_first_layer(i, probe->wall) && (p.position[i] - probe->point).norm() <= probe->radius &&
+          (p.position[i] - probe->point).dot(probe->face_normal) < 0) {
+        probe->is_member[p.id[i]] = 1;
+        ++probe->members;
+      }
+    if (probe->members == 0)
+      return fmt::format("no wall particle of wall {} within radius {:g} m of its surface at {} m", w.label(),
+                         probe->radius, detail::vec_text(probe->point));
+    return "";
+  }
+  if (auto* force = std::get_if<WallForce<3>>(&sensor.kind)) {
+    const Wall<3>& w = walls[force->wall];
+    force->motion = w.motion;
+    force->area.assign(p.size(), 0);
+    force->normal.assign(p.size(), Vec<3>::Zero());
+    force->members = 0;
+    force->surface = 0;
+    for (Index i = 0; i < p.size(); ++i) {
+      if (!on_first_layer(i, force->wall)) continue;
+      const Vec<3> x = p.position[i];
+      Real best = std::numeric_limits<Real>::infinity();
+      for (const WallFace& f : w.faces) {
+        const Real u = (x - f.origin).dot(f.edge_u) / f.edge_u.squaredNorm();
+        const Real v = (x - f.origin).dot(f.edge_v) / f.edge_v.squaredNorm();
+        if (!(u > 0 && u < 1 && v > 0 && v < 1)) continue;
+        const Real d = std::abs((x - f.origin).dot(f.normal));
+        if (!(d < best)) continue;
+        best = d;
+        const bool counted = !force->faces || f.normal.dot(*force->faces) > near;
+        force->normal[p.id[i]] = -f.normal;
+        const Real lu = f.edge_u.norm(), lv = f.edge_v.norm();
+        force->area[p.id[i]] =
+            counted ? lu / std::max(1.0, std::round(lu / l0)) * lv / std::max(1.0, std::round(lv / l0)) : 0;
+      }
+      force->members += force->area[p.id[i]] > 0;
+      force->surface += force->area[p.id[i]];
+    }
+    if (force->members == 0)
+      return force->faces
+                 ? fmt::format(
+                       "wall {} has no face with its normal into the fluid within 45 degrees of normal = {}",
+                       w.label(), detail::vec_text(*force->faces))
+                 : fmt::format("wall {} has no first-layer wall particle", w.label());
+    return "";
+  }
+  return "";
+}
+
 /// Chooses the particles of a wall sensor from the particles as built (rest positions; a wall's index is its
 /// particles' group); returns why it cannot ("" when it can). Other sensors need nothing.
 template <int Dim>
 std::string prepare(Sensor<Dim>& sensor, const ParticleSet<Dim>& p, std::span<const Wall<Dim>> walls,
                     Real l0) {
-  if constexpr (Dim != 2) {
-    return std::holds_alternative<WallPressureProbe<Dim>>(sensor.kind) ||
-                   std::holds_alternative<WallForce<Dim>>(sensor.kind)
-               ? "wall sensors are 2D only"
-               : "";
+  if constexpr (Dim == 3) {
+    return prepare_3d(sensor, p, walls, l0);
   } else {
     const auto on_first_layer = [&](Index i, std::int32_t wall) {
       return p.kind[i] == ParticleKind::wall && p.group[i] == wall &&
@@ -321,6 +423,11 @@ std::string describe(const Sensor<Dim>& sensor, std::span<const Wall<Dim>> walls
           },
           [&](const WallPressureProbe<Dim>& probe) -> std::string {
             const Wall<Dim>& w = walls[probe.wall];
+            if constexpr (Dim == 3)
+              return fmt::format(
+                  "pressure on wall {} at {} m, on its face with normal into the fluid {}: the mean of {} "
+                  "first-layer wall particle(s) within {:g} m",
+                  w.label(), vec(probe.point), vec(probe.face_normal), probe.members, probe.radius);
             return fmt::format(
                 "pressure on wall {} at {} m, on its face from {} to {} m with normal into the fluid {}: the "
                 "mean of "
@@ -331,6 +438,20 @@ std::string describe(const Sensor<Dim>& sensor, std::span<const Wall<Dim>> walls
           },
           [&](const WallForce<Dim>& f) -> std::string {
             const Wall<Dim>& w = walls[f.wall];
+            if constexpr (Dim == 3) {
+              using C = typename WallForce<Dim>::Component;
+              const char* names[] = {"x force", "y force",        "moment about z",
+                                     "z force", "moment about x", "moment about y"};
+              const bool moment = f.component == C::moment || f.component == C::mx || f.component == C::my;
+              return fmt::format(
+                  "{}{} of the fluid's pressure on wall {}: {} first-layer wall particles over {:.4g} m^2 of "
+                  "its "
+                  "surface{}",
+                  names[static_cast<int>(f.component)],
+                  moment ? fmt::format(" about {} m", vec(f.about)) : "", w.label(), f.members, f.surface,
+                  f.faces ? fmt::format(" (its faces with normal into the fluid near {})", vec(*f.faces))
+                          : std::string());
+            }
             const std::string what =
                 f.component == WallForce<Dim>::Component::moment
                     ? fmt::format("moment about {} m (counter-clockwise positive)", vec(f.about))
@@ -478,6 +599,7 @@ Real measure(const Sensor<Dim>& sensor, const ParticleSet<Dim>& p, Real l0, Real
               const Real a = force.area[p.id[i]];
               if (!(a > 0)) return 0;
               const Vec<Dim> f = (p.pressure[i] * a) * turn(force.normal[p.id[i]]);
+              const Vec<Dim> r = p.position[i] - about;
               switch (force.component) {
                 case WallForce<Dim>::Component::fx:
                   return f[0];
@@ -485,6 +607,15 @@ Real measure(const Sensor<Dim>& sensor, const ParticleSet<Dim>& p, Real l0, Real
                   return f[1];
                 case WallForce<Dim>::Component::moment:
                   return (p.position[i][0] - about[0]) * f[1] - (p.position[i][1] - about[1]) * f[0];
+                case WallForce<Dim>::Component::fz:
+                  if constexpr (Dim == 3) return f[2];
+                  return 0;
+                case WallForce<Dim>::Component::mx:
+                  if constexpr (Dim == 3) return r[1] * f[2] - r[2] * f[1];
+                  return 0;
+                case WallForce<Dim>::Component::my:
+                  if constexpr (Dim == 3) return r[2] * f[0] - r[0] * f[2];
+                  return 0;
               }
               return 0;
             });

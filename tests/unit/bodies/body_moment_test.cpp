@@ -54,7 +54,7 @@ struct Loads {
 template <class Field, class Gradient>
 Loads model_loads(const std::vector<Vec<2>>& outline, Vec<2> centre, Real angle, Vec<2> offset, Real level,
                   Real l0, Field&& field, Gradient&& gradient) {
-  Geometry geometry;
+  Geometry<2> geometry;
   geometry.walls.push_back(box_wall({0, 0}, {1.0, 0.8}, true, 1, 2));
   geometry.fluid.push_back({{0, 0}, {1.0, level}, false});
   std::vector<Vec<2>> placed_points;
@@ -201,7 +201,7 @@ TEST(BodyIntegration, APrescribedMomentHistoryGivesTheExactRoll) {
 // centre by the force alone and turns the box by the moment alone.
 TEST(BodyIntegration, AnOffCentreLoadSwaysHeavesAndRollsTheBodyAboutItsCentreOfMass) {
   constexpr Real l0 = 0.005;
-  Geometry geometry;
+  Geometry<2> geometry;
   const Vec<2> centre(0.5, 0.5);
   std::vector<Vec<2>> outline;
   for (const auto& x : box_outline(0.10, 0.05)) outline.push_back(centre + x);

@@ -42,7 +42,7 @@ struct OneBody {
 
   explicit OneBody(Vec<2> lower, Vec<2> upper, Real mass, BodyFreedom free = {}, Real angle = 0,
                    bool floor = false) {
-    Geometry g;
+    Geometry<2> g;
     if (floor) g.walls.push_back(box_wall({-0.5, 0}, {0.5, 1}, true, 1, 2));
     const Vec<2> centre = 0.5 * (lower + upper);
     g.bodies.push_back({rectangle(lower, upper), centre, angle});

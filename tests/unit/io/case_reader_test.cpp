@@ -40,10 +40,15 @@ fs::path write_case(const std::string& text, const std::string& name = "case.tom
   return file;
 }
 
+/// A 2D case from a file.
+Case<2> load_2d(const fs::path& file, const std::vector<std::string>& sets) {
+  return std::get<Case<2>>(load_case(file, sets));
+}
+
 /// The problems reported for a case text (empty when it loads).
 std::vector<InputProblem> problems_of(const std::string& text, const std::vector<std::string>& sets = {}) {
   try {
-    load_case(write_case(text), sets);
+    load_2d(write_case(text), sets);
   } catch (const InputError& e) {
     return e.problems();
   }
@@ -64,7 +69,7 @@ std::string dump(const std::vector<InputProblem>& problems) {
 }
 
 TEST(CaseReader, MinimalCaseLoadsWithDefaults) {
-  const Case c = load_case(write_case(minimal), {});
+  const Case<2> c = load_2d(write_case(minimal), {});
   EXPECT_EQ(c.name, "case");
   EXPECT_DOUBLE_EQ(c.run.step.spacing, 0.01);
   EXPECT_DOUBLE_EQ(c.run.step.radii.laplacian, 4.0);
@@ -89,7 +94,7 @@ TEST(CaseReader, MinimalCaseLoadsWithDefaults) {
     EXPECT_NE(c.resolved_toml.find(key), std::string::npos) << key;
   EXPECT_NE(c.resolved_toml.find("pressure = 'zero'"), std::string::npos);
   // and it reads back to the same settings
-  const Case again = load_case(write_case(c.resolved_toml, "resolved.toml"), {});
+  const Case<2> again = load_2d(write_case(c.resolved_toml, "resolved.toml"), {});
   EXPECT_EQ(again.resolved_toml, c.resolved_toml);
 }
 
@@ -136,10 +141,10 @@ TEST(CaseReader, ImpossibleValuesAreRefused) {
                           "is not one of"));
   EXPECT_TRUE(has_problem(problems_of(minimal + "\n[free_surface]\npressure = \"ghost\"\n"),
                           "free_surface.pressure", "is not one of"));
-  EXPECT_EQ(load_case(write_case(minimal + "\n[free_surface]\npressure = \"extrapolated\"\n"), {})
+  EXPECT_EQ(load_2d(write_case(minimal + "\n[free_surface]\npressure = \"extrapolated\"\n"), {})
                 .run.step.free_surface.pressure,
             SurfacePressure::extrapolated);
-  EXPECT_EQ(load_case(write_case(minimal + "\n[free_surface]\npressure = \"hydrostatic\"\n"), {})
+  EXPECT_EQ(load_2d(write_case(minimal + "\n[free_surface]\npressure = \"hydrostatic\"\n"), {})
                 .run.step.free_surface.pressure,
             SurfacePressure::hydrostatic);
   EXPECT_TRUE(has_problem(with("max = [0.2, 0.2]", "max = [0.2, -0.2]"), "geometry.fluid[0].max",
@@ -161,10 +166,10 @@ TEST(CaseReader, FluidOutsideOrInsideTheWallsIsRefused) {
 // particles.jitter: every fluid particle moved by at most the jitter in each direction, the walls not; the
 // same seed gives the same start, another seed another
 TEST(CaseReader, AJitteredStartMovesTheFluidByAtMostTheJitterAndFollowsItsSeed) {
-  const Case still = load_case(write_case(minimal), {});
-  const Case a = load_case(write_case(minimal), {"particles.jitter=1e-9", "particles.seed=7"});
-  const Case b = load_case(write_case(minimal), {"particles.jitter=1e-9", "particles.seed=7"});
-  const Case other = load_case(write_case(minimal), {"particles.jitter=1e-9", "particles.seed=8"});
+  const Case<2> still = load_2d(write_case(minimal), {});
+  const Case<2> a = load_2d(write_case(minimal), {"particles.jitter=1e-9", "particles.seed=7"});
+  const Case<2> b = load_2d(write_case(minimal), {"particles.jitter=1e-9", "particles.seed=7"});
+  const Case<2> other = load_2d(write_case(minimal), {"particles.jitter=1e-9", "particles.seed=8"});
   ASSERT_EQ(a.particles.size(), still.particles.size());
   Real largest = 0;
   bool differs = false;
@@ -190,8 +195,8 @@ TEST(CaseReader, EveryProblemIsReportedAtOnce) {
 }
 
 TEST(CaseReader, OverridesUseTheSameValidation) {
-  const Case c = load_case(write_case(minimal),
-                           {"time.dt=2e-4", "pressure.scheme=P-PND-DF-HG", "sensor[0].radius=0.03"});
+  const Case<2> c =
+      load_2d(write_case(minimal), {"time.dt=2e-4", "pressure.scheme=P-PND-DF-HG", "sensor[0].radius=0.03"});
   EXPECT_DOUBLE_EQ(c.run.time.dt, 2e-4);
   EXPECT_EQ(c.run.step.source.density_term, DensityTerm::proposed);
   EXPECT_TRUE(c.run.step.source.divergence_free);
@@ -205,7 +210,7 @@ TEST(CaseReader, OverridesUseTheSameValidation) {
 }
 
 TEST(CaseReader, SchemePartsMustAgreeWithTheSchemeName) {
-  const Case c = load_case(write_case(minimal + "\n[pressure]\nscheme = \"P-PND-DF\"\n"), {});
+  const Case<2> c = load_2d(write_case(minimal + "\n[pressure]\nscheme = \"P-PND-DF\"\n"), {});
   EXPECT_EQ(c.run.step.source.density_term, DensityTerm::proposed);
   EXPECT_TRUE(c.run.step.source.divergence_free);
   EXPECT_EQ(c.run.step.gradient.method, GradientMethod::zeroth_order);
@@ -214,7 +219,7 @@ TEST(CaseReader, SchemePartsMustAgreeWithTheSchemeName) {
   p = problems_of(minimal + "\n[pressure]\nscheme = \"O-PND\"\ngradient = \"corrected\"\n");
   EXPECT_TRUE(has_problem(p, "pressure.gradient", "contradicts")) << dump(p);
   // parts alone name their scheme
-  const Case parts = load_case(
+  const Case<2> parts = load_2d(
       write_case(
           minimal +
           "\n[pressure]\ndensity_term = \"proposed\"\ndivergence_free = true\ngradient = \"corrected\"\n"),
@@ -236,7 +241,7 @@ TEST(CaseReader, SensorsAreChecked) {
 TEST(CaseReader, WallsHaveNamesAndSpeedLimitsAreChecked) {
   std::string named = minimal;
   named.replace(named.find("type = \"box\""), 12, "name = \"tank\"\ntype = \"box\"");
-  const Case c = load_case(write_case(named + "\n[domain]\nspeed_bound = 3.0\n"), {});
+  const Case<2> c = load_2d(write_case(named + "\n[domain]\nspeed_bound = 3.0\n"), {});
   EXPECT_EQ(c.run.walls[0].label(), "'tank' (geometry.wall[0])");
   EXPECT_DOUBLE_EQ(c.run.domain.speed_bound, 3.0);
   EXPECT_DOUBLE_EQ(c.run.domain.max_speed, 30.0);
@@ -253,7 +258,7 @@ TEST(CaseReader, WallsHaveNamesAndSpeedLimitsAreChecked) {
 TEST(CaseReader, AClosedBoxHoldsItsFluidWithItsLayersOutside) {
   std::string closed = minimal;
   closed.replace(closed.find("max = [0.5, 0.4]"), 16, "max = [0.5, 0.4]\nopen_top = false");
-  const Case c = load_case(write_case(closed), {});
+  const Case<2> c = load_2d(write_case(closed), {});
   EXPECT_EQ(c.particles.count(ParticleKind::fluid), 400);
   for (Index i = 0; i < c.particles.size(); ++i) {
     if (c.particles.kind[i] == ParticleKind::fluid) continue;

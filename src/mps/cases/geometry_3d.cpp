@@ -1,0 +1,179 @@
+/// The particles of a 3D geometry: box tanks and obstacles with their layers, then the fluid boxes.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <unordered_map>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "mps/cases/geometry.hpp"
+#include "mps/core/error.hpp"
+
+namespace mps {
+
+namespace {
+
+/// The coordinates of one axis of a tank's layers and inside, each with its layer (-1: inside the box):
+/// layer m at (m + 1/2) l0 outside each closed face, the inside at lower + (i + 1/2) l0 below upper.
+std::vector<std::pair<Real, int>> tank_axis(Real lower, Real upper, int layers, bool open_high, Real l0) {
+  std::vector<std::pair<Real, int>> out;
+  for (int m = layers - 1; m >= 0; --m) out.emplace_back(lower - (m + 0.5) * l0, m);
+  for (long i = 0;; ++i) {
+    const Real x = lower + (static_cast<Real>(i) + 0.5) * l0;
+    if (!(x < upper)) break;
+    out.emplace_back(x, -1);
+  }
+  if (!open_high)
+    for (int m = 0; m < layers; ++m) out.emplace_back(upper + (m + 0.5) * l0, m);
+  return out;
+}
+
+/// The lattice coordinates lower + (i + 1/2) l0 of one axis below upper.
+std::vector<Real> lattice_axis(Real lower, Real upper, Real l0) {
+  std::vector<Real> out;
+  for (long i = 0;; ++i) {
+    const Real x = lower + (static_cast<Real>(i) + 0.5) * l0;
+    if (!(x < upper)) break;
+    out.push_back(x);
+  }
+  return out;
+}
+
+/// Whether a wall box is an obstacle resting on a tank's floor (its bottom face then has no layers).
+bool rests_on_floor(const Geometry<3>& g, const WallBox& w, Real l0) {
+  for (const auto& t : g.walls)
+    if (!t.obstacle && std::abs(w.lower[2] - t.lower[2]) <= l0 / 2) return true;
+  return false;
+}
+
+/// Points within a distance of each other are one: a hash grid of cells of that size.
+class NearPoints {
+ public:
+  explicit NearPoints(Real distance) : d_(distance) {}
+  bool near(const Vec<3>& x) const {
+    const auto c = cell(x);
+    for (long i = -1; i <= 1; ++i)
+      for (long j = -1; j <= 1; ++j)
+        for (long k = -1; k <= 1; ++k) {
+          const auto it = grid_.find(key({c[0] + i, c[1] + j, c[2] + k}));
+          if (it == grid_.end()) continue;
+          for (const auto& y : it->second)
+            if ((x - y).squaredNorm() < d_ * d_) return true;
+        }
+    return false;
+  }
+  void add(const Vec<3>& x) { grid_[key(cell(x))].push_back(x); }
+
+ private:
+  std::array<long, 3> cell(const Vec<3>& x) const {
+    return {static_cast<long>(std::floor(x[0] / d_)), static_cast<long>(std::floor(x[1] / d_)),
+            static_cast<long>(std::floor(x[2] / d_))};
+  }
+  static long long key(const std::array<long, 3>& c) {
+    return (static_cast<long long>(c[0] & 0x1fffff) << 42) ^ (static_cast<long long>(c[1] & 0x1fffff) << 21) ^
+           static_cast<long long>(c[2] & 0x1fffff);
+  }
+  Real d_;
+  std::unordered_map<long long, std::vector<Vec<3>>> grid_;
+};
+
+}  // namespace
+
+ParticleSet<3> build_particles(const Geometry<3>& g, Real l0) {
+  ParticleSet<3> p;
+  for (std::size_t k = 0; k < g.walls.size(); ++k) {
+    const WallBox& w = g.walls[k];
+    const int layers = w.wall_layers + w.dummy_layers;
+    const auto kind_of = [&](int layer) {
+      return layer < w.wall_layers ? ParticleKind::wall : ParticleKind::dummy;
+    };
+    const auto group = static_cast<std::int32_t>(k);
+    if (!w.obstacle) {
+      const auto xs = tank_axis(w.lower[0], w.upper[0], layers, false, l0);
+      const auto ys = tank_axis(w.lower[1], w.upper[1], layers, false, l0);
+      const auto zs = tank_axis(w.lower[2], w.upper[2], layers, true, l0);
+      for (const auto& [z, lz] : zs)
+        for (const auto& [y, ly] : ys)
+          for (const auto& [x, lx] : xs) {
+            const int layer = std::max({lx, ly, lz});
+            if (layer >= 0) p.add(Vec<3>(x, y, z), kind_of(layer), group);
+          }
+    } else {
+      const bool on_floor = rests_on_floor(g, w, l0);
+      const auto xs = lattice_axis(w.lower[0], w.upper[0], l0);
+      const auto ys = lattice_axis(w.lower[1], w.upper[1], l0);
+      const auto zs = lattice_axis(w.lower[2], w.upper[2], l0);
+      for (Real z : zs)
+        for (Real y : ys)
+          for (Real x : xs) {
+            // the distance to the nearest face that has layers
+            Real d =
+                std::min({x - w.lower[0], w.upper[0] - x, y - w.lower[1], w.upper[1] - y, w.upper[2] - z});
+            if (!on_floor) d = std::min(d, z - w.lower[2]);
+            const int layer = static_cast<int>(std::floor(d / l0));
+            if (layer < layers) p.add(Vec<3>(x, y, z), kind_of(layer), group);
+          }
+    }
+  }
+  std::vector<InputProblem> problems;
+  bool any_tank = false;
+  for (const auto& w : g.walls) any_tank = any_tank || !w.obstacle;
+  NearPoints placed(l0 / 2);
+  const Real clear = l0 / 4;  // closer than 0.75 l0 to the wall particles, which stand l0 / 2 behind a face
+  for (std::size_t b = 0; b < g.fluid.size(); ++b) {
+    const FluidBox<3>& block = g.fluid[b];
+    const std::string key = fmt::format("geometry.fluid[{}]", b);
+    Index added = 0;
+    std::string outside, overlap;
+    for (Real z : lattice_axis(block.lower[2], block.upper[2], l0))
+      for (Real y : lattice_axis(block.lower[1], block.upper[1], l0))
+        for (Real x : lattice_axis(block.lower[0], block.upper[0], l0)) {
+          const Vec<3> r(x, y, z);
+          bool in_tank = !any_tank, in_obstacle = false;
+          std::string obstacle;
+          for (const auto& w : g.walls) {
+            if (!w.obstacle) {
+              in_tank = in_tank || (r[0] - w.lower[0] >= clear && w.upper[0] - r[0] >= clear &&
+                                    r[1] - w.lower[1] >= clear && w.upper[1] - r[1] >= clear &&
+                                    r[2] - w.lower[2] >= clear);
+            } else if (((r.array() > w.lower.array() - clear) && (r.array() < w.upper.array() + clear))
+                           .all()) {
+              in_obstacle = true;
+              obstacle = w.label;
+            }
+          }
+          if (!in_tank || in_obstacle) {
+            if (!block.clip_to_walls) {
+              if (!in_tank && outside.empty())
+                outside = fmt::format(
+                    "its particle at ({:.4g}, {:.4g}, {:.4g}) m lies outside the tank walls (or "
+                    "within l0 / 4 of their faces)",
+                    x, y, z);
+              if (in_obstacle && overlap.empty())
+                overlap = fmt::format(
+                    "its particle at ({:.4g}, {:.4g}, {:.4g}) m overlaps the obstacle {} (within "
+                    "l0 / 4 of its faces)",
+                    x, y, z, obstacle);
+            }
+            continue;
+          }
+          if (placed.near(r)) continue;  // an earlier block's particle is there: overlapping blocks merge
+          placed.add(r);
+          p.add(r, ParticleKind::fluid, static_cast<std::int32_t>(b));
+          ++added;
+        }
+    if (!outside.empty())
+      problems.push_back(
+          {key, outside + "; make the block smaller, or set clip_to_walls = true to drop such particles"});
+    if (!overlap.empty())
+      problems.push_back({key, overlap + "; set clip_to_walls = true to leave the obstacle's volume dry"});
+    if (outside.empty() && overlap.empty() && added == 0)
+      problems.push_back({key, fmt::format("holds no fluid particle at l0 = {:g} m", l0)});
+  }
+  if (!problems.empty()) throw InputError(problems);
+  p.shrink_to_fit();
+  return p;
+}
+
+}  // namespace mps
