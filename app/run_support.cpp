@@ -276,6 +276,9 @@ void print_case_facts(const Case<Dim>& c) {
   fmt::print("particles   {} fluid, {} wall, {} dummy, {} rigid ({} in all), l0 = {:g} m\n",
              p.count(ParticleKind::fluid), p.count(ParticleKind::wall), p.count(ParticleKind::dummy),
              p.count(ParticleKind::rigid), p.size(), s.spacing);
+  fmt::print(
+      "memory      about {:.0f} MB at its peak (estimated from measured {}D runs: docs/performance.md)\n",
+      estimated_memory_bytes(Dim, static_cast<double>(p.size())) / 1e6, Dim);
   for (auto radius : radius_facts(s)) {
     std::replace(radius.name.begin(), radius.name.end(), '_', ' ');
     fmt::print("radius      {:<15} r_e = {:.3g} l0   n0 = {:.6g}   lambda = {:.6g} l0^2\n", radius.name,
@@ -422,6 +425,7 @@ RunSummary execute(Case<Dim>& c, const fs::path& folder, bool quiet, std::vector
   for (const auto& s : c.run.sensors) names.push_back(fmt::format("{} [{}]", s.name, unit_of(s)));
   RunSummary summary;
   summary.case_name = c.name;
+  summary.dimension = Dim;
   summary.scheme = c.scheme;
   summary.solver = std::string(to_string(c.run.step.solver.method));
   summary.git_commit = std::string(git_commit());

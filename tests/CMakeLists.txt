@@ -39,6 +39,7 @@ mps_validation(floating_box_quick floating_box ci 1800 --quick)
 mps_validation(floating_box floating_box long 3600)
 mps_validation(hadzic_flap hadzic_flap long 7200)
 mps_validation(soak soak long 3600)
+mps_validation(still_water_3d still_water_3d long 1800)
 
 # the case reader under libFuzzer for 30 s (its own clang build in build-fuzz/: tools/fuzz); longer runs by hand
 add_test(NAME fuzz.case_reader COMMAND ${PROJECT_SOURCE_DIR}/tools/fuzz 30)

@@ -16,6 +16,7 @@ add_executable(mps_unit_tests
   pressure/pressure_test.cpp
   pressure/free_surface_test.cpp
   io/case_reader_test.cpp
+  io/case_3d_test.cpp
   io/series_file_test.cpp
   io/checkpoint_file_test.cpp
   sensors/time_series_test.cpp)

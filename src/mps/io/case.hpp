@@ -95,6 +95,13 @@ struct Case {
   std::string resolved_json;  ///< the same, as JSON
 };
 
+/// The peak memory [B] of a run of `particles` particles, from measured runs (docs/performance.md): some 8 MB
+/// of the process, then 880 B a particle in 2D (a 102 239-particle tank) and 1 750 B in 3D (the 20
+/// 208-particle still_water_3d case: 43 MB at its peak), the 3D neighbour lists being some five times longer.
+constexpr double estimated_memory_bytes(int dimension, double particles) {
+  return 8e6 + particles * (dimension == 3 ? 1750.0 : 880.0);
+}
+
 /// A case of either dimension, as its file chose (`case.dimension`); app/ picks the instantiation once, by
 /// visiting it.
 using AnyCase = std::variant<Case<2>, Case<3>>;

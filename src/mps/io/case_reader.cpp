@@ -114,7 +114,8 @@ using namespace io;
 
 namespace {
 
-/// Most particles a case may have: a 2D case of 20 million particles needs some 30 GB.
+/// Most particles a case may have: a 2D case of 20 million particles needs some 18 GB, a 3D one 35 GB
+/// (estimated_memory_bytes).
 constexpr double kMaxParticles = 2e7;
 
 /// An upper bound of the particles a geometry makes at spacing l0: its fluid blocks and the boxes around its
@@ -320,13 +321,17 @@ Case<Dim> read_case(toml::table& root, const std::filesystem::path& file) {
   read_geometry(top.table("geometry"), c);
   {
     std::set<std::string> names;
-    for (auto& b : top.tables("body")) {
-      if constexpr (Dim == 2)
-        read_body(b, c, names);
-      else
-        b.problem("",
-                  "floating bodies are 2D only so far (3D bodies come with the six-degree-of-freedom "
-                  "step): remove the [[body]] tables or set case.dimension = 2");
+    auto bodies = top.tables("body");
+    for (std::size_t k = 0; k < bodies.size(); ++k) {
+      if constexpr (Dim == 2) {
+        read_body(bodies[k], c, names);
+      } else {
+        problems.push_back(
+            {fmt::format("body[{}]", k),
+             "floating bodies are 2D only so far (3D bodies come with the six-degree-of-freedom "
+             "step): remove the [[body]] tables or set case.dimension = 2"});
+        bodies[k].ignore_the_rest();
+      }
     }
   }
   {
@@ -362,7 +367,7 @@ Case<Dim> read_case(toml::table& root, const std::filesystem::path& file) {
         "particles.spacing",
         fmt::format("l0 = {:g} m gives about {:.3g} particles, more than the {:.3g} a case may have "
                     "(some {:.0f} GB); use a larger spacing",
-                    l0, estimate, kMaxParticles, kMaxParticles * 1500 / 1e9));
+                    l0, estimate, kMaxParticles, estimated_memory_bytes(Dim, kMaxParticles) / 1e9));
   c.particles = build_particles(c.geometry, l0);
   // a perturbed start, to measure how much a chaotic flow's figures change with rounding-sized differences:
   // every fluid particle moved by up to `jitter` in each direction, from a 64-bit Mersenne Twister of `seed`

@@ -409,10 +409,12 @@ std::string describe(const Sensor<Dim>& sensor, std::span<const Wall<Dim>> walls
           },
           [&](const WaterLevelGauge<Dim>& g) -> std::string {
             return fmt::format(
-                "free-surface elevation at x = {:g} m (the fluid within {:g} m of it; splashes above a gap "
+                "free-surface elevation at {} m (the fluid within {:g} m of it; splashes above a gap "
                 "of {:g} "
                 "m left out), above {:g} m",
-                g.position[0], g.half_width, g.max_gap, g.datum);
+                Dim == 2 ? fmt::format("x = {:g}", g.position[0])
+                         : fmt::format("(x, y) = ({:g}, {:g})", g.position[0], g.position[1]),
+                g.half_width, g.max_gap, g.datum);
           },
           [&](const FrontSensor<Dim>& f) -> std::string {
             return fmt::format("leading edge of the fluid from {} m along {}", vec(f.origin),

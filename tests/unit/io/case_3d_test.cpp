@@ -1,0 +1,238 @@
+// 3D cases: the dimension chosen by the case file, the 3D geometry's particles and walls, the 3D sensors on a
+// hydrostatic field with a known answer, and what a 3D case refuses (naming the key).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <variant>
+
+#include "mps/core/error.hpp"
+#include "mps/io/case.hpp"
+#include "mps/sensors/sensors.hpp"
+
+namespace mps {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string tank = R"(
+[case]
+dimension = 3
+[particles]
+spacing = 0.02
+[fluid]
+gravity = [0.0, 0.0, -9.81]
+[time]
+dt = 1e-3
+end = 0.01
+[[geometry.wall]]
+name = "tank"
+type = "box"
+min = [0.0, 0.0, 0.0]
+max = [0.4, 0.2, 0.3]
+[[geometry.fluid]]
+type = "box"
+min = [0.0, 0.0, 0.0]
+max = [0.4, 0.2, 0.2]
+[[sensor]]
+name = "F_end"
+type = "wall_force"
+wall = "tank"
+component = "fx"
+normal = [-1.0, 0.0, 0.0]
+[[sensor]]
+name = "M_end"
+type = "wall_force"
+wall = "tank"
+component = "my"
+normal = [-1.0, 0.0, 0.0]
+about = [0.4, 0.0, 0.0]
+[[sensor]]
+name = "F_floor"
+type = "wall_force"
+wall = "tank"
+component = "fz"
+normal = [0.0, 0.0, 1.0]
+[[sensor]]
+name = "P_wall"
+type = "wall_pressure"
+wall = "tank"
+point = [0.4, 0.1, 0.05]
+normal = [-1.0, 0.0, 0.0]
+[[sensor]]
+name = "level"
+type = "water_level"
+position = [0.2, 0.1]
+)";
+
+AnyCase load_text(const std::string& text, const std::vector<std::string>& sets = {}) {
+  const fs::path dir = fs::temp_directory_path() / ("mps_case_3d_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "case.toml") << text;
+  return load_case(dir / "case.toml", sets);
+}
+
+std::vector<InputProblem> problems_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    load_text(text, sets);
+  } catch (const InputError& e) {
+    return e.problems();
+  }
+  return {};
+}
+
+bool has_problem(const std::vector<InputProblem>& problems, const std::string& key, const std::string& part) {
+  for (const auto& p : problems)
+    if (p.key == key && p.reason.find(part) != std::string::npos) return true;
+  return false;
+}
+
+std::string with(const std::string& from, const std::string& to) {
+  std::string text = tank;
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(Case3d, TheCaseFileChoosesTheDimension) {
+  const AnyCase any = load_text(tank);
+  ASSERT_TRUE(std::holds_alternative<Case<3>>(any));
+  const Case<3>& c = std::get<Case<3>>(any);
+  EXPECT_EQ(c.run.step.gravity, Vec<3>(0, 0, -9.81));
+  // the fluid: 20 x 10 x 10 at l0 = 0.02 m, every centre inside its box
+  EXPECT_EQ(c.particles.count(ParticleKind::fluid), 2000);
+  // the tank: the box of 3 layers around the inside (20 x 10 x 15), open at the top; 1 wall layer
+  const Index all = (20 + 6) * (10 + 6) * (15 + 3) - 20 * 10 * 15;
+  EXPECT_EQ(c.particles.count(ParticleKind::wall) + c.particles.count(ParticleKind::dummy), all);
+  const Index first = (20 + 2) * (10 + 2) * (15 + 1) - 20 * 10 * 15;
+  EXPECT_EQ(c.particles.count(ParticleKind::wall), first);
+  // the still-water reference values from the 3D lattice, and the 3D free-surface defaults
+  EXPECT_DOUBLE_EQ(c.run.step.free_surface.beta, 0.98);
+  EXPECT_EQ(c.run.step.free_surface.npcd_min_neighbors, 22);
+  // the tank's five faces, each with its normal into the fluid
+  ASSERT_EQ(c.run.walls.size(), 1u);
+  EXPECT_EQ(c.run.walls[0].faces.size(), 5u);
+  // a 2D case stays 2D by default
+  const std::string flat = R"(
+[particles]
+spacing = 0.02
+[time]
+dt = 1e-3
+end = 0.01
+[[geometry.fluid]]
+min = [0.0, 0.0]
+max = [0.1, 0.1]
+)";
+  EXPECT_TRUE(std::holds_alternative<Case<2>>(load_text(flat)));
+}
+
+TEST(Case3d, WallSensorsReadAHydrostaticFieldExactly) {
+  Case<3> c = std::get<Case<3>>(load_text(tank));
+  const Real rho = 1000, g = 9.81, h = 0.2, width = 0.2;
+  // the hydrostatic pressure of the still water at every particle, the walls' too
+  for (Index i = 0; i < c.particles.size(); ++i)
+    c.particles.pressure[i] = rho * g * std::max<Real>(0, h - c.particles.position[i][2]);
+  std::vector<Real> v;
+  for (const auto& s : c.run.sensors) v.push_back(measure(s, c.particles, 0.02));
+  // the end wall x = 0.4 m, pushed outwards (+x): rho g h^2 / 2 times its width (its particles at the heights
+  // (i + 1/2) l0 sum the linear profile exactly)
+  const Real force = rho * g * h * h / 2 * width;
+  std::printf(
+      "3D hydrostatic tank, l0 = 0.02 m: F_end %.4f N against %.4f; M_end %.4f N m against %.4f; F_floor "
+      "%.4f N against %.4f; P_wall %.2f Pa against %.2f\n",
+      v[0], force, v[1], rho * g * h * h * h / 6 * width, v[2], -rho * g * h * 0.4 * width, v[3],
+      rho * g * (h - 0.05));
+  EXPECT_NEAR(v[0], force, 0.01 * force) << "F_end " << v[0] << " against " << force;
+  // its moment about the wall's foot line (y axis through (0.4, 0, 0)): r x F with F along +x at height z:
+  // M_y = z F_x, i.e. rho g h^3 / 6 times the width
+  const Real moment = rho * g * h * h * h / 6 * width;
+  EXPECT_NEAR(v[1], moment, 0.01 * moment) << "M_end " << v[1] << " against " << moment;
+  // the floor carries the water's weight, pushed down (-z): rho g h times its area, read where its particles
+  // are, l0 / 2 below the face: rho g (h + l0 / 2) times the area
+  const Real weight = rho * g * (h + 0.01) * 0.4 * width;
+  EXPECT_NEAR(v[2], -weight, 0.01 * weight) << "F_floor " << v[2] << " against " << -weight;
+  // the wall probe at z = 0.05 m: its particles l0 / 2 behind the face, within 1.5 l0 of its point
+  EXPECT_NEAR(v[3], rho * g * (h - 0.05), 0.01 * rho * g * (h - 0.05));
+  // the gauge at the centre reads the still level (the top particle's centre plus l0 / 2)
+  EXPECT_NEAR(v[4], h, 1e-9);
+}
+
+TEST(Case3d, WallFacesAreCrossedAndMeasuredIn3d) {
+  const Case<3> c = std::get<Case<3>>(load_text(tank));
+  const Wall<3>& w = c.run.walls[0];
+  // a path from the water through the floor goes into the solid, the way back out of it
+  EXPECT_EQ(crossing(w, Vec<3>(0.2, 0.1, 0.01), Vec<3>(0.2, 0.1, -0.01)), SurfaceCrossing::into_solid);
+  EXPECT_EQ(crossing(w, Vec<3>(0.2, 0.1, -0.01), Vec<3>(0.2, 0.1, 0.01)), SurfaceCrossing::out_of_solid);
+  EXPECT_EQ(crossing(w, Vec<3>(0.39, 0.1, 0.1), Vec<3>(0.41, 0.1, 0.1)), SurfaceCrossing::into_solid);
+  // over the open top: nothing
+  EXPECT_EQ(crossing(w, Vec<3>(0.2, 0.1, 0.29), Vec<3>(0.2, 0.1, 0.35)), SurfaceCrossing::none);
+  EXPECT_NEAR(distance_to(w, Vec<3>(0.2, 0.1, 0.05)), 0.05, 1e-12);
+  EXPECT_NEAR(distance_to(w, Vec<3>(0.38, 0.1, 0.15)), 0.02, 1e-12);
+}
+
+TEST(Case3d, AnObstacleStandsInTheTankWithItsLayersInside) {
+  const std::string obstacle = tank + R"(
+[[geometry.wall]]
+name = "block"
+type = "obstacle"
+min = [0.3, 0.06, 0.0]
+max = [0.38, 0.14, 0.1]
+)";
+  // the water overlaps it: refused, with the way out
+  EXPECT_TRUE(has_problem(problems_of(obstacle), "geometry.fluid[0]", "overlaps the obstacle 'block'"));
+  const Case<3> c = std::get<Case<3>>(load_text(obstacle, {"geometry.fluid[0].clip_to_walls=true"}));
+  Index block = 0, inside = 0;
+  for (Index i = 0; i < c.particles.size(); ++i)
+    if (c.particles.group[i] == 1 && c.particles.kind[i] != ParticleKind::fluid) ++block;
+  for (Index i = 0; i < c.particles.size(); ++i) {
+    const Vec<3>& x = c.particles.position[i];
+    if (c.particles.kind[i] == ParticleKind::fluid && x[0] > 0.295 && x[0] < 0.385 && x[1] > 0.055 &&
+        x[1] < 0.145 && x[2] < 0.105)
+      ++inside;
+  }
+  // 4 x 4 x 5 lattice points, every one within 3 layers of a face that has layers (it stands on the floor)
+  EXPECT_EQ(block, 4 * 4 * 5);
+  EXPECT_EQ(inside, 0);
+  // its faces: the top and four sides (none on the floor)
+  EXPECT_EQ(c.run.walls[1].faces.size(), 5u);
+  // outside the tank: refused
+  EXPECT_TRUE(has_problem(problems_of(tank + R"(
+[[geometry.wall]]
+type = "obstacle"
+min = [0.5, 0.06, 0.0]
+max = [0.6, 0.14, 0.1]
+)"),
+                          "geometry.wall[1].min", "does not lie inside a tank"));
+}
+
+TEST(Case3d, WhatA3dCaseRefusesNamesItsKey) {
+  // a 2D point in a 3D case, and a 3D point in a 2D case
+  EXPECT_TRUE(has_problem(problems_of(with("max = [0.4, 0.2, 0.2]", "max = [0.4, 0.2]")),
+                          "geometry.fluid[0].max", "expected an array of 3 numbers"));
+  EXPECT_TRUE(has_problem(problems_of(with("dimension = 3", "dimension = 2")), "geometry.fluid[0].max",
+                          "expected an array of 2 numbers"));
+  EXPECT_TRUE(has_problem(problems_of(with("dimension = 3", "dimension = 4")), "case.dimension", ""));
+  // what has no 3D form yet
+  EXPECT_TRUE(has_problem(problems_of(tank + "[[body]]\nname = \"b\"\n"), "body[0]", "2D only"));
+  EXPECT_TRUE(has_problem(problems_of(with("type = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.4, 0.2, 0.3]",
+                                           "type = \"polyline\"\npoints = [[0.0, 0.0], [1.0, 0.0]]")),
+                          "geometry.wall[0].type", "boxes"));
+  EXPECT_TRUE(has_problem(problems_of(with("max = [0.4, 0.2, 0.3]",
+                                           "max = [0.4, 0.2, 0.3]\nmotion = { type = \"translation\" }")),
+                          "geometry.wall[0].motion", "2D only"));
+  // a wall probe whose point is on no face, and one on an edge without a normal
+  EXPECT_TRUE(has_problem(problems_of(with("point = [0.4, 0.1, 0.05]", "point = [0.3, 0.1, 0.05]")),
+                          "sensor[3]", "not on a face"));
+  EXPECT_TRUE(has_problem(
+      problems_of(with("point = [0.4, 0.1, 0.05]\nnormal = [-1.0, 0.0, 0.0]", "point = [0.4, 0.0, 0.05]")),
+      "sensor[3]", "choose one with normal"));
+  // a body sensor
+  EXPECT_TRUE(has_problem(problems_of(tank + "[[sensor]]\nname = \"h\"\ntype = \"body\"\n"), "sensor[5].type",
+                          "2D only"));
+}
+
+}  // namespace
+}  // namespace mps
