@@ -41,7 +41,9 @@ struct BodyShape {
   Real angle = 0;                  ///< counter-clockwise [rad]
 };
 
-/// A 3D box-shaped wall, with its layers of wall and dummy particles at (m + 1/2) l0 behind its faces.
+/// A 3D box-shaped wall, with its layers of wall and dummy particles at (m + 1/2) l0 behind its faces; along
+/// a face its particles are spaced by the face's length over the nearest whole number of l0 (as a 2D wall's
+/// segment), so that no gap wider than l0 opens where the length is not a multiple of l0.
 /// A tank: its faces are the inner faces of the box lower..upper (the floor and four sides, open at the
 /// top), its layers outside. An obstacle: a solid box standing in the fluid, its faces the box's outer
 /// faces and its layers inside; the face it stands on (within l0 / 2 of a tank's floor) has none.

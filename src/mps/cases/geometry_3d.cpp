@@ -14,22 +14,36 @@ namespace mps {
 
 namespace {
 
+/// The number of particles along a face of length `length` at spacing l0, and their spacing: the length over
+/// the nearest whole number of l0 (at least one), as a 2D wall's segment has, so that a face whose length is
+/// not a multiple of l0 has no gap wider than l0 in its layers (a 3.22 m tank at l0 = 0.05 m: 64 particles
+/// 0.0503 m apart, where the lattice would leave 1.4 l0 at one end).
+std::pair<long, Real> face_spacing(Real length, Real l0) {
+  const long n = std::max(1L, std::lround(length / l0));
+  return {n, length / static_cast<Real>(n)};
+}
+
 /// The coordinates of one axis of a tank's layers and inside, each with its layer (-1: inside the box):
-/// layer m at (m + 1/2) l0 outside each closed face, the inside at lower + (i + 1/2) l0 below upper.
+/// layer m at (m + 1/2) l0 outside each closed face, the inside at lower + (i + 1/2) s, s the face spacing.
 std::vector<std::pair<Real, int>> tank_axis(Real lower, Real upper, int layers, bool open_high, Real l0) {
   std::vector<std::pair<Real, int>> out;
   for (int m = layers - 1; m >= 0; --m) out.emplace_back(lower - (m + 0.5) * l0, m);
-  for (long i = 0;; ++i) {
-    const Real x = lower + (static_cast<Real>(i) + 0.5) * l0;
-    if (!(x < upper)) break;
-    out.emplace_back(x, -1);
-  }
+  const auto [n, s] = face_spacing(upper - lower, l0);
+  for (long i = 0; i < n; ++i) out.emplace_back(lower + (static_cast<Real>(i) + 0.5) * s, -1);
   if (!open_high)
     for (int m = 0; m < layers; ++m) out.emplace_back(upper + (m + 0.5) * l0, m);
   return out;
 }
 
-/// The lattice coordinates lower + (i + 1/2) l0 of one axis below upper.
+/// The coordinates lower + (i + 1/2) s of an obstacle's axis, s its face spacing.
+std::vector<Real> face_axis(Real lower, Real upper, Real l0) {
+  std::vector<Real> out;
+  const auto [n, s] = face_spacing(upper - lower, l0);
+  for (long i = 0; i < n; ++i) out.push_back(lower + (static_cast<Real>(i) + 0.5) * s);
+  return out;
+}
+
+/// The lattice coordinates lower + (i + 1/2) l0 of one axis below upper (a fluid block's).
 std::vector<Real> lattice_axis(Real lower, Real upper, Real l0) {
   std::vector<Real> out;
   for (long i = 0;; ++i) {
@@ -101,9 +115,9 @@ ParticleSet<3> build_particles(const Geometry<3>& g, Real l0) {
           }
     } else {
       const bool on_floor = rests_on_floor(g, w, l0);
-      const auto xs = lattice_axis(w.lower[0], w.upper[0], l0);
-      const auto ys = lattice_axis(w.lower[1], w.upper[1], l0);
-      const auto zs = lattice_axis(w.lower[2], w.upper[2], l0);
+      const auto xs = face_axis(w.lower[0], w.upper[0], l0);
+      const auto ys = face_axis(w.lower[1], w.upper[1], l0);
+      const auto zs = face_axis(w.lower[2], w.upper[2], l0);
       for (Real z : zs)
         for (Real y : ys)
           for (Real x : xs) {
