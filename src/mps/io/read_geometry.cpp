@@ -220,20 +220,26 @@ void read_motion(TableReader m, Case<2>& c, Wall<2>& wall, std::size_t k) {
   c.wave_makers.push_back(facts);
 }
 
-}  // namespace
-
-void read_geometry(TableReader g, Case<2>& c) {
+/// The [[geometry.fluid]] blocks: `shape` is their one type so far ("rectangle" in 2D, "box" in 3D).
+template <int Dim>
+void read_fluid_blocks(TableReader& g, std::vector<FluidBox<Dim>>& blocks, const std::string& shape) {
   auto fluid = g.tables("fluid");
   if (fluid.empty()) g.problem("fluid", "missing: a case needs at least one [[geometry.fluid]] block");
   for (auto& f : fluid) {
-    f.choice<int>("type", "rectangle", {{"rectangle", 0}});
-    FluidRectangle block{f.point("min", std::nullopt), f.point("max", std::nullopt),
-                         f.boolean("clip_to_walls", false)};
+    f.choice<int>("type", shape, {{shape, 0}});
+    FluidBox<Dim> block{f.point<Dim>("min", std::nullopt), f.point<Dim>("max", std::nullopt),
+                        f.boolean("clip_to_walls", false)};
     if ((block.upper.array() <= block.lower.array()).any())
       f.problem("max", "must be greater than min in every component");
     f.finish();
-    c.geometry.fluid.push_back(block);
+    blocks.push_back(block);
   }
+}
+
+}  // namespace
+
+void read_geometry(TableReader g, Case<2>& c) {
+  read_fluid_blocks<2>(g, c.geometry.fluid, "rectangle");
   std::set<std::string> wall_names;
   auto walls = g.tables("wall");
   for (std::size_t k = 0; k < walls.size(); ++k) {
@@ -312,17 +318,7 @@ std::vector<WallFace> box_faces(const WallBox& b, bool with_bottom) {
 
 void read_geometry(TableReader g, Case<3>& c) {
   const Real l0 = c.run.step.spacing > 0 ? c.run.step.spacing : 1;
-  auto fluid = g.tables("fluid");
-  if (fluid.empty()) g.problem("fluid", "missing: a case needs at least one [[geometry.fluid]] block");
-  for (auto& f : fluid) {
-    f.choice<int>("type", "box", {{"box", 0}});
-    FluidBox<3> block{f.point<3>("min", std::nullopt), f.point<3>("max", std::nullopt),
-                      f.boolean("clip_to_walls", false)};
-    if ((block.upper.array() <= block.lower.array()).any())
-      f.problem("max", "must be greater than min in every component");
-    f.finish();
-    c.geometry.fluid.push_back(block);
-  }
+  read_fluid_blocks<3>(g, c.geometry.fluid, "box");
   std::set<std::string> wall_names;
   auto walls = g.tables("wall");
   std::vector<bool> good(walls.size(), true);
