@@ -11,7 +11,7 @@
 #include "mps/core/parallel.hpp"
 #include "mps/core/particle_set.hpp"
 #include "mps/core/state_archive.hpp"
-#include "mps/sensors/surface_elevation.hpp"
+#include "mps/operators/surface_elevation.hpp"
 
 namespace mps {
 

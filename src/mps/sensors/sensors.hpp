@@ -18,7 +18,7 @@
 #include "mps/boundary/wall.hpp"
 #include "mps/core/parallel.hpp"
 #include "mps/core/particle_set.hpp"
-#include "mps/sensors/surface_elevation.hpp"
+#include "mps/operators/surface_elevation.hpp"
 
 namespace mps {
 
