@@ -831,7 +831,9 @@ height = 0.1
         self.wait_for(run, lambda: os.path.exists(summary), "the run's start")
         time.sleep(0.5)
         run.send_signal(signal.SIGINT)
-        time.sleep(0.002)
+        # long enough for the process to take the first signal (two SIGINTs pending at once are one: on a busy
+        # machine, 2 ms apart, the second was lost once), short against a step of this 94 000-particle case
+        time.sleep(0.05)
         run.send_signal(signal.SIGINT)
         _, err = run.communicate(timeout=30)
         self.assertEqual(run.returncode, 130, err)
