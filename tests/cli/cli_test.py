@@ -831,11 +831,16 @@ height = 0.1
         self.wait_for(run, lambda: os.path.exists(summary), "the run's start")
         time.sleep(0.5)
         run.send_signal(signal.SIGINT)
-        # long enough for the process to take the first signal (two SIGINTs pending at once are one: on a busy
-        # machine, 2 ms apart, the second was lost once), short against a step of this 94 000-particle case
-        time.sleep(0.05)
+        # the second signal once the first has been taken (two SIGINTs pending at once are one: on a busy
+        # machine, sent 2 ms apart, the second was lost once), within the step it asked to end
+        first = ""
+        while "stopping after this step" not in first:
+            line = run.stderr.readline()
+            self.assertNotEqual(line, "", "the run ended without taking the first signal")
+            first += line
         run.send_signal(signal.SIGINT)
         _, err = run.communicate(timeout=30)
+        err = first + err
         self.assertEqual(run.returncode, 130, err)
         self.assertIn("stopped at once (a second signal)", err)
         self.assertEqual(mps_results.read_summary(out)["status"], "running")  # nothing more was written
