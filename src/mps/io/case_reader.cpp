@@ -431,10 +431,11 @@ Case<Dim> read_case(toml::table& root, const std::filesystem::path& file) {
                  sensor.name, facts.place,
                  std::holds_alternative<WaterLevelGauge<Dim>>(sensor.kind) ? "nan" : "0",
                  std::holds_alternative<WallPressureProbe<Dim>>(sensor.kind)
-                     ? (Dim == 2 ? " (a face behind a wave maker, or the wrong face, stays dry: normal = [nx, ny] "
-                                   "chooses the face)"
-                                 : " (a face the water has not reached yet, or the wrong face: normal = [nx, ny, "
-                                   "nz] chooses the face)")
+                     ? (Dim == 2
+                            ? " (a face behind a wave maker, or the wrong face, stays dry: normal = [nx, ny] "
+                              "chooses the face)"
+                            : " (a face the water has not reached yet, or the wrong face: normal = [nx, ny, "
+                              "nz] chooses the face)")
                      : "")});
       c.sensors.push_back(std::move(facts));
     }
