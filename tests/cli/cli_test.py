@@ -791,6 +791,29 @@ height = 0.1
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assert_same_outputs(reference, out)
 
+    def test_a_3d_run_resumes_to_the_same_bits_and_studies(self):
+        # the 3D path end to end: a case file with dimension = 3 runs, a killed run resumes from its checkpoint to
+        # the same sensors.csv, and mps study runs its schemes
+        case = os.path.join(ROOT, "cases", "still_water_3d.toml")
+        short = ["--set", "time.end=0.06", "--set", "output.plot=false", "--quiet"]
+        reference = os.path.join(self.tmp, "still_3d")
+        r = mps("run", case, "--out", reference, *short)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(len(mps_results.read_summary(reference)["checks"]["fastest_fluid_particle"]["position"]), 3)
+        out = os.path.join(self.tmp, "still_3d_killed")
+        run = subprocess.Popen([MPS, "run", case, "--out", out, "--checkpoint-every", "0.02", *short])
+        self.wait_for(run, lambda: os.path.exists(os.path.join(out, "checkpoint.previous.mps")), "two checkpoints")
+        run.kill()
+        run.wait()
+        r = mps("resume", out, "--threads", "1")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assert_same_outputs(reference, out)
+        r = mps("study", case, "--schemes", "O-PND", "--dt", "1e-3", "--sensor", "p_bottom", "--out",
+                os.path.join(self.tmp, "study_3d"), "--set", "time.end=0.01", "--set", "output.snapshots=false",
+                "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(os.path.exists(os.path.join(self.tmp, "study_3d", "study.csv")))
+
     def test_absorption_is_for_a_piston_moved_by_a_sine_or_a_wave(self):
         with open(os.path.join(self.tmp, "stroke.csv"), "w") as f:
             f.write("t,x\n0,0\n1,0.01\n")
