@@ -236,6 +236,18 @@ void read_fluid_blocks(TableReader& g, std::vector<FluidBox<Dim>>& blocks, const
   }
 }
 
+/// A [[geometry.wall]] table's key and name (checked unique among `names`), as its Wall<Dim> holds them.
+template <int Dim>
+Wall<Dim> named_wall(TableReader& w, std::size_t k, std::set<std::string>& names) {
+  Wall<Dim> surface;
+  surface.key = fmt::format("geometry.wall[{}]", k);
+  if (w.has("name")) {
+    surface.name = w.text("name", std::nullopt);
+    check_name(w, surface.name, names, "wall");
+  }
+  return surface;
+}
+
 }  // namespace
 
 void read_geometry(TableReader g, Case<2>& c) {
@@ -244,12 +256,7 @@ void read_geometry(TableReader g, Case<2>& c) {
   auto walls = g.tables("wall");
   for (std::size_t k = 0; k < walls.size(); ++k) {
     auto& w = walls[k];
-    Wall<2> surface;
-    surface.key = fmt::format("geometry.wall[{}]", k);
-    if (w.has("name")) {
-      surface.name = w.text("name", std::nullopt);
-      check_name(w, surface.name, wall_names, "wall");
-    }
+    Wall<2> surface = named_wall<2>(w, k, wall_names);
     enum class Shape { box, polyline };
     const Shape shape =
         w.choice<Shape>("type", std::nullopt, {{"box", Shape::box}, {"polyline", Shape::polyline}});
@@ -324,12 +331,7 @@ void read_geometry(TableReader g, Case<3>& c) {
   std::vector<bool> good(walls.size(), true);
   for (std::size_t k = 0; k < walls.size(); ++k) {
     auto& w = walls[k];
-    Wall<3> surface;
-    surface.key = fmt::format("geometry.wall[{}]", k);
-    if (w.has("name")) {
-      surface.name = w.text("name", std::nullopt);
-      check_name(w, surface.name, wall_names, "wall");
-    }
+    Wall<3> surface = named_wall<3>(w, k, wall_names);
     enum class Shape { box, obstacle, polyline };
     const Shape shape =
         w.choice<Shape>("type", std::nullopt,
