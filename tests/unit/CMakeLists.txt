@@ -3,6 +3,7 @@ add_executable(mps_unit_tests
   core/parallel_test.cpp
   core/load_balance_test.cpp
   core/thread_governor_test.cpp
+  core/rigid_frame_test.cpp
   bodies/rigid_bodies_test.cpp
   bodies/body_moment_test.cpp
   boundary/collision_test.cpp

@@ -21,6 +21,8 @@
 #include <algorithm>
 #include <cmath>
 #include <span>
+#include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "mps/bodies/rigid_body.hpp"
@@ -48,22 +50,24 @@ struct ContactSettings {
 /// it stops the explicit coupling from overshooting when the fluid the body drags is heavier than the body);
 /// then V += dt a, omega += dt alpha, both damped by `damping` alike with the fluid's.
 template <int Dim>
-void accelerate(const RigidBody<Dim>& body, BodyState<Dim>& s, const Vec<Dim>& force, Real moment, Real dt,
-                const Vec<Dim>& gravity, Real damping) {
+void accelerate(const RigidBody<Dim>& body, BodyState<Dim>& s, const Vec<Dim>& force,
+                const Angular<Dim>& moment, Real dt, const Vec<Dim>& gravity, Real damping) {
   s.force = force;
   s.moment = moment;
   const Real c = body.added_mass;
   const Vec<Dim> acceleration =
       (force + body.mass * gravity + c * body.mass * s.acceleration) / ((1 + c) * body.mass);
-  const Real angular = (moment + c * body.inertia * s.angular_acceleration) / ((1 + c) * body.inertia);
-  if (body.free.sway) s.velocity[0] += dt * acceleration[0];
-  if (body.free.heave) s.velocity[1] += dt * acceleration[1];
-  if (body.free.roll) s.omega += dt * angular;
+  const Angular<Dim> angular =
+      (moment + c * body.inertia * s.angular_acceleration) / ((1 + c) * body.inertia);
+  RigidFrame<Dim>& f = s.frame;
+  if (body.free.sway) f.velocity[0] += dt * acceleration[0];
+  if (body.free.heave) f.velocity[1] += dt * acceleration[1];
+  if (body.free.roll) f.omega += dt * angular;
   s.acceleration = acceleration;
   s.angular_acceleration = angular;
   if (damping > 0) {
-    s.velocity *= 1 - damping;
-    s.omega *= 1 - damping;
+    f.velocity *= 1 - damping;
+    f.omega *= 1 - damping;
   }
 }
 
@@ -71,8 +75,8 @@ void accelerate(const RigidBody<Dim>& body, BodyState<Dim>& s, const Vec<Dim>& f
 /// theta^{n+1} = theta^n + dt omega^{n+1}.
 template <int Dim>
 void move(BodyState<Dim>& next, const BodyState<Dim>& now, Real dt) {
-  next.centre = now.centre + dt * next.velocity;
-  next.angle = now.angle + dt * next.omega;
+  next.frame.position = now.frame.position + dt * next.frame.velocity;
+  next.frame.orientation = now.frame.orientation.advanced(next.frame.omega, dt);
 }
 
 template <int Dim>
@@ -86,58 +90,15 @@ class RigidBodies {
       : bodies_(bodies.begin(), bodies.end()) {
     if (bodies_.empty()) return;
     state_.resize(bodies_.size());
-    for (std::size_t b = 0; b < bodies_.size(); ++b) state_[b].centre = bodies_[b].centre;
+    for (std::size_t b = 0; b < bodies_.size(); ++b) state_[b].frame.position = bodies_[b].centre;
     offset_.assign(p.size(), Vec<Dim>::Zero());
     area_.assign(p.size(), Vec<Dim>::Zero());
     reach_.assign(p.size(), Mat<Dim>::Zero());
-    turn_.assign(p.size(), 0);
-    turn_reach_.assign(p.size(), Vec<Dim>::Zero());
+    turn_.assign(p.size(), zero_angular<Dim>());
+    turn_reach_.assign(p.size(), TurnReach::Zero());
     for (Index i = 0; i < p.size(); ++i)
       if (is_body_particle(p, i)) offset_[p.id[i]] = p.position[i] - bodies_[p.group[i]].centre;
-    // each face shared by the particles closer than l0 behind it that project onto it: each gets the part of
-    // the face nearest to it (from halfway to its neighbour on one side to halfway to the next; the face's
-    // ends for the first and the last), and its pressure acts at that part's middle, y_f. On a face whose
-    // particles stand evenly along it (a box's, built on the lattice of its own outline) that is the
-    // particle's own foot, l0 / 2 in front of it; on a face the lattice meets at an angle (a polygon's chine)
-    // it keeps the face's first moment exact, so that a uniform pressure has no moment.
-    for (std::size_t b = 0; b < bodies_.size(); ++b) {
-      const auto& outline = bodies_[b].outline;
-      for (std::size_t s = 0; s < outline.size(); ++s) {
-        const Vec<Dim> a = outline[s], e = outline[(s + 1) % outline.size()] - a;
-        const Real length = e.norm();
-        if (!(length > 0)) continue;
-        const Vec<Dim> t = e / length;
-        Vec<Dim> inward = Vec<Dim>::Zero();  // counter-clockwise outline: the body is on the left
-        inward[0] = -t[1];
-        inward[1] = t[0];
-        struct Near {
-          Index i;
-          Real u;  ///< where it projects onto the face, 0 to 1
-        };
-        std::vector<Near> near;
-        for (Index i = 0; i < p.size(); ++i) {
-          if (!is_body_particle(p, i) || p.group[i] != static_cast<std::int32_t>(b)) continue;
-          const Vec<Dim> r = p.position[i] - a;
-          const Real u = r.dot(t) / length;
-          if (u < 0 || u > 1) continue;
-          const Real d = r.dot(inward);
-          if (d >= 0 && d < l0) near.push_back({i, u});
-        }
-        std::stable_sort(near.begin(), near.end(), [](const Near& x, const Near& y) { return x.u < y.u; });
-        for (std::size_t k = 0; k < near.size(); ++k) {
-          const Real from = k == 0 ? 0 : 0.5 * (near[k - 1].u + near[k].u);
-          const Real to = k + 1 == near.size() ? 1 : 0.5 * (near[k].u + near[k + 1].u);
-          const Real share = (to - from) * length;
-          const Vec<Dim> foot = a + (0.5 * (from + to)) * e;    // y_f
-          const Vec<Dim> reach = foot - p.position[near[k].i];  // y_f - x_i
-          const Index id = p.id[near[k].i];
-          area_[id] += share * inward;
-          reach_[id] += (share * inward) * reach.transpose();
-          turn_[id] += share * cross_z<Dim>(reach, inward);
-          turn_reach_[id] += (share * cross_z<Dim>(reach, inward)) * reach;
-        }
-      }
-    }
+    share_faces(p, l0);
   }
 
   bool empty() const { return bodies_.empty(); }
@@ -150,7 +111,8 @@ class RigidBodies {
     w.section("bodies");
     w.put<std::uint64_t>(state_.size());
     for (const auto& s : state_) {
-      w.put(s.centre), w.put(s.angle), w.put(s.velocity), w.put(s.omega);
+      w.put(s.frame.position), put_orientation(w, s.frame.orientation), w.put(s.frame.velocity),
+          w.put(s.frame.omega);
       w.put(s.force), w.put(s.moment), w.put(s.acceleration), w.put(s.angular_acceleration);
     }
   }
@@ -160,7 +122,8 @@ class RigidBodies {
     if (r.get<std::uint64_t>() != state_.size())
       throw StateError("the checkpoint holds another number of bodies than the case");
     for (auto& s : state_) {
-      r.get(s.centre), r.get(s.angle), r.get(s.velocity), r.get(s.omega);
+      r.get(s.frame.position), get_orientation(r, s.frame.orientation), r.get(s.frame.velocity),
+          r.get(s.frame.omega);
       r.get(s.force), r.get(s.moment), r.get(s.acceleration), r.get(s.angular_acceleration);
     }
   }
@@ -173,8 +136,8 @@ class RigidBodies {
     if (empty()) return;
     predicted_ = state_;
     for (auto& s : predicted_) {
-      s.centre += dt * s.velocity;
-      s.angle += dt * s.omega;
+      s.frame.position += dt * s.frame.velocity;
+      s.frame.orientation = s.frame.orientation.advanced(s.frame.omega, dt);
     }
     place(p, predicted_);
   }
@@ -189,13 +152,9 @@ class RigidBodies {
     if (empty()) return 0;
     const std::size_t n_bodies = bodies_.size();
     std::vector<Vec<Dim>> force(n_bodies, Vec<Dim>::Zero());
-    std::vector<Real> moment(n_bodies, 0);
-    std::vector<Mat<Dim>> rotation(n_bodies, Mat<Dim>::Identity());  // R of each body's predicted angle
-    for (std::size_t b = 0; b < n_bodies; ++b) {
-      rotation[b](0, 0) = rotation[b](1, 1) = std::cos(predicted_[b].angle);
-      rotation[b](1, 0) = std::sin(predicted_[b].angle);
-      rotation[b](0, 1) = -rotation[b](1, 0);
-    }
+    std::vector<Angular<Dim>> moment(n_bodies, zero_angular<Dim>());
+    std::vector<Mat<Dim>> rotation(n_bodies);  // R of each body's predicted orientation
+    for (std::size_t b = 0; b < n_bodies; ++b) rotation[b] = predicted_[b].frame.orientation.matrix();
     // in particle order, on one thread: the sums' bits do not depend on the thread count
     for (Index i = 0; i < p.n_active(); ++i) {
       if (!is_body_particle(p, i)) continue;
@@ -209,8 +168,8 @@ class RigidBodies {
       const Vec<Dim> grad(gradient(i));
       const Vec<Dim> f = p.pressure[i] * (r * a) + r * reach_[p.id[i]] * r.transpose() * grad;
       force[b] += f;
-      moment[b] += cross_z<Dim>(Vec<Dim>(p.position[i] - predicted_[b].centre), f) +
-                   p.pressure[i] * turn_[p.id[i]] + (r * turn_reach_[p.id[i]]).dot(grad);
+      moment[b] += cross<Dim>(Vec<Dim>(p.position[i] - predicted_[b].frame.position), f) +
+                   p.pressure[i] * turn_[p.id[i]] + turn_reach_moment(r, turn_reach_[p.id[i]], grad);
     }
     std::vector<BodyState<Dim>> next = state_;
     for (std::size_t b = 0; b < n_bodies; ++b)
@@ -223,6 +182,88 @@ class RigidBodies {
   }
 
  private:
+  using TurnReach = std::conditional_t<Dim == 2, Vec<2>, Mat<3>>;
+
+  /// The face parts of every body's surface particle (2D: the bodies' outlines are polygons).
+  void share_faces(const ParticleSet<Dim>& p, Real l0) {
+    if constexpr (Dim == 2) {
+      // each face shared by the particles closer than l0 behind it that project onto it: each gets the part
+      // of the face nearest to it (from halfway to its neighbour on one side to halfway to the next; the
+      // face's ends for the first and the last), and its pressure acts at that part's middle, y_f. On a face
+      // whose particles stand evenly along it (a box's, built on the lattice of its own outline) that is the
+      // particle's own foot, l0 / 2 in front of it; on a face the lattice meets at an angle (a polygon's
+      // chine) it keeps the face's first moment exact, so that a uniform pressure has no moment.
+      for (std::size_t b = 0; b < bodies_.size(); ++b) {
+        const auto& outline = bodies_[b].outline;
+        for (std::size_t s = 0; s < outline.size(); ++s) {
+          const Vec<Dim> a = outline[s], e = outline[(s + 1) % outline.size()] - a;
+          const Real length = e.norm();
+          if (!(length > 0)) continue;
+          const Vec<Dim> t = e / length;
+          Vec<Dim> inward = Vec<Dim>::Zero();  // counter-clockwise outline: the body is on the left
+          inward[0] = -t[1];
+          inward[1] = t[0];
+          struct Near {
+            Index i;
+            Real u;  ///< where it projects onto the face, 0 to 1
+          };
+          std::vector<Near> near;
+          for (Index i = 0; i < p.size(); ++i) {
+            if (!is_body_particle(p, i) || p.group[i] != static_cast<std::int32_t>(b)) continue;
+            const Vec<Dim> r = p.position[i] - a;
+            const Real u = r.dot(t) / length;
+            if (u < 0 || u > 1) continue;
+            const Real d = r.dot(inward);
+            if (d >= 0 && d < l0) near.push_back({i, u});
+          }
+          std::stable_sort(near.begin(), near.end(), [](const Near& x, const Near& y) { return x.u < y.u; });
+          for (std::size_t k = 0; k < near.size(); ++k) {
+            const Real from = k == 0 ? 0 : 0.5 * (near[k - 1].u + near[k].u);
+            const Real to = k + 1 == near.size() ? 1 : 0.5 * (near[k].u + near[k + 1].u);
+            const Real share = (to - from) * length;
+            const Vec<Dim> foot = a + (0.5 * (from + to)) * e;    // y_f
+            const Vec<Dim> reach = foot - p.position[near[k].i];  // y_f - x_i
+            const Index id = p.id[near[k].i];
+            area_[id] += share * inward;
+            reach_[id] += (share * inward) * reach.transpose();
+            turn_[id] += share * cross<2>(reach, inward);
+            turn_reach_[id] += (share * cross<2>(reach, inward)) * reach;
+          }
+        }
+      }
+    } else {
+      (void)p, (void)l0;
+      throw std::invalid_argument(
+          "floating bodies in 3D are not built yet (their surfaces and 6-DOF motion come with the 3D wave "
+          "makers)");
+    }
+  }
+
+  /// An orientation in a checkpoint: the angle in 2D, the quaternion's coefficients in 3D.
+  static void put_orientation(StateWriter& w, const Orientation<Dim>& o) {
+    if constexpr (Dim == 2)
+      w.put(o.angle);
+    else
+      w.put(Eigen::Matrix<Real, 4, 1>(o.q.coeffs()));
+  }
+  static void get_orientation(StateReader& r, Orientation<Dim>& o) {
+    if constexpr (Dim == 2) {
+      r.get(o.angle);
+    } else {
+      Eigen::Matrix<Real, 4, 1> c;
+      r.get(c);
+      o.q.coeffs() = c;
+    }
+  }
+
+  /// sum_f A_f ((y_f - x_i) x n_f) ((y_f - x_i) . grad P) turned with the body (R the rotation).
+  static Angular<Dim> turn_reach_moment(const Mat<Dim>& r, const TurnReach& t, const Vec<Dim>& grad) {
+    if constexpr (Dim == 2)
+      return (r * t).dot(grad);
+    else
+      return r * t * r.transpose() * grad;
+  }
+
   bool is_body_particle(const ParticleSet<Dim>& p, Index i) const {
     return p.kind[i] == ParticleKind::rigid && p.group[i] >= 0 &&
            p.group[i] < static_cast<std::int32_t>(bodies_.size());
@@ -231,26 +272,31 @@ class RigidBodies {
   void place(ParticleSet<Dim>& p, std::span<const BodyState<Dim>> states) const {
     parallel_for(p.n_active(), [&](Index i) {
       if (!is_body_particle(p, i)) return;
-      const BodyState<Dim>& s = states[p.group[i]];
-      const Vec<Dim> r = turn<Dim>(offset_[p.id[i]], s.angle);
-      p.position[i] = s.centre + r;
-      p.velocity[i] = s.velocity + spin<Dim>(s.omega, r);
+      const RigidFrame<Dim>& f = states[p.group[i]].frame;
+      const Vec<Dim> r = f.orientation.apply(offset_[p.id[i]]);
+      p.position[i] = f.position + r;
+      p.velocity[i] = f.velocity_at(r);
     });
   }
 
   /// Inverse of the effective mass of body b at lever arm r along n, with its held motions.
   Real inverse_mass(std::size_t b, const Vec<Dim>& r, const Vec<Dim>& n) const {
     const RigidBody<Dim>& body = bodies_[b];
-    const Real rn = cross_z<Dim>(r, n);
+    const Angular<Dim> rn = cross<Dim>(r, n);
+    Real rn2;
+    if constexpr (Dim == 2)
+      rn2 = rn * rn;
+    else
+      rn2 = rn.squaredNorm();
     return ((body.free.sway ? n[0] * n[0] : 0) + (body.free.heave ? n[1] * n[1] : 0)) / body.mass +
-           (body.free.roll ? rn * rn / body.inertia : 0);
+           (body.free.roll ? rn2 / body.inertia : 0);
   }
 
   void apply_impulse(std::size_t b, BodyState<Dim>& s, const Vec<Dim>& r, const Vec<Dim>& j) const {
     const RigidBody<Dim>& body = bodies_[b];
-    if (body.free.sway) s.velocity[0] += j[0] / body.mass;
-    if (body.free.heave) s.velocity[1] += j[1] / body.mass;
-    if (body.free.roll) s.omega += cross_z<Dim>(r, j) / body.inertia;
+    if (body.free.sway) s.frame.velocity[0] += j[0] / body.mass;
+    if (body.free.heave) s.frame.velocity[1] += j[1] / body.mass;
+    if (body.free.roll) s.frame.omega += cross<Dim>(r, j) / body.inertia;
   }
 
   /// Velocity-level impulses where a body particle approaches a wall, dummy or other body's particle closer
@@ -283,14 +329,14 @@ class RigidBodies {
       Index this_pass = 0;
       for (const Pair& c : pairs) {
         BodyState<Dim>& s = next[c.body];
-        const Vec<Dim> ri = p.position[c.i] - predicted_[c.body].centre;
+        const Vec<Dim> ri = p.position[c.i] - predicted_[c.body].frame.position;
         Vec<Dim> uj = p.velocity[c.j];
         Vec<Dim> rj = Vec<Dim>::Zero();
         if (c.other >= 0) {
-          rj = p.position[c.j] - predicted_[c.other].centre;
-          uj = next[c.other].velocity + spin<Dim>(next[c.other].omega, rj);
+          rj = p.position[c.j] - predicted_[c.other].frame.position;
+          uj = next[c.other].frame.velocity_at(rj);
         }
-        const Vec<Dim> ui = s.velocity + spin<Dim>(s.omega, ri);
+        const Vec<Dim> ui = s.frame.velocity_at(ri);
         const Real vn = (uj - ui).dot(c.n);
         if (vn >= 0) continue;
         const Real w = inverse_mass(c.body, ri, c.n) + (c.other >= 0 ? inverse_mass(c.other, rj, c.n) : 0);
@@ -312,8 +358,8 @@ class RigidBodies {
   std::vector<Vec<Dim>> offset_;           ///< by particle id: position relative to the centre at the start
   std::vector<Vec<Dim>> area_;             ///< by particle id: sum_f A_f n_f at the start [m]
   std::vector<Mat<Dim>> reach_;            ///< by particle id: sum_f A_f n_f (y_f - x_i)^T at the start [m^2]
-  std::vector<Real> turn_;                 ///< by particle id: sum_f A_f (y_f - x_i) x n_f [m^2]
-  std::vector<Vec<Dim>> turn_reach_;  ///< by particle id: sum_f A_f ((y_f - x_i) x n_f) (y_f - x_i) [m^3]
+  std::vector<Angular<Dim>> turn_;         ///< by particle id: sum_f A_f (y_f - x_i) x n_f [m^2]
+  std::vector<TurnReach> turn_reach_;  ///< by particle id: sum_f A_f ((y_f - x_i) x n_f) (y_f - x_i)^T [m^3]
 };
 
 }  // namespace mps

@@ -1,14 +1,15 @@
 #pragma once
 /// A rigid body that moves in the x-y plane (2D: sway, heave and roll): what the case gives (mass, moment of
-/// inertia, centre of mass, degrees of freedom) and its state (centre, angle, their rates, the fluid's force
-/// and moment on it). Angles are counter-clockwise positive inside the solver; the roll sensor reports the
-/// angle clockwise positive, as the Hadzic data do (docs/case-format.md).
+/// inertia, centre of mass, degrees of freedom) and its state (its rigid frame, core/rigid_frame.hpp, with
+/// the centre of mass as the reference point; the fluid's force and moment on it). Angles are
+/// counter-clockwise positive inside the solver; the roll sensor reports the angle clockwise positive, as the
+/// Hadzic data do (docs/case-format.md).
 #include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "mps/core/planar.hpp"
+#include "mps/core/rigid_frame.hpp"
 
 namespace mps {
 
@@ -35,28 +36,27 @@ struct RigidBody {
   std::string label() const { return name.empty() ? key : "'" + name + "' (" + key + ")"; }
 };
 
-/// A body's motion at one time: its centre of mass, its angle from the start and their rates.
+/// A body's motion at one time: its frame (the centre of mass, the orientation from the start and their
+/// rates) and the loads and accelerations of the last step.
 template <int Dim>
 struct BodyState {
-  Vec<Dim> centre = Vec<Dim>::Zero();        ///< [m]
-  Real angle = 0;                            ///< from the start, counter-clockwise [rad]
-  Vec<Dim> velocity = Vec<Dim>::Zero();      ///< of the centre [m/s]
-  Real omega = 0;                            ///< counter-clockwise [rad/s]
-  Vec<Dim> force = Vec<Dim>::Zero();         ///< the fluid's pressure force at the last step [N/m]
-  Real moment = 0;                           ///< its moment about the centre, counter-clockwise [N m/m]
-  Vec<Dim> acceleration = Vec<Dim>::Zero();  ///< of the centre at the last step [m/s^2]
-  Real angular_acceleration = 0;             ///< [rad/s^2]
+  RigidFrame<Dim> frame;                      ///< reference point: the centre of mass [m]
+  Vec<Dim> force = Vec<Dim>::Zero();          ///< the fluid's pressure force at the last step [N/m]
+  Angular<Dim> moment = zero_angular<Dim>();  ///< its moment about the centre [N m/m]
+  Vec<Dim> acceleration = Vec<Dim>::Zero();   ///< of the centre at the last step [m/s^2]
+  Angular<Dim> angular_acceleration = zero_angular<Dim>();  ///< [rad/s^2]
 };
 
 /// Signed area [m^2] and centroid of a closed polygon in the x-y plane (counter-clockwise: positive area).
 template <int Dim>
 std::pair<Real, Vec<Dim>> polygon_area_centroid(const std::vector<Vec<Dim>>& points) {
+  static_assert(Dim == 2, "a polygon of the x-y plane");
   Real area = 0;
   Vec<Dim> c = Vec<Dim>::Zero();
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Vec<Dim>& a = points[k];
     const Vec<Dim>& b = points[(k + 1) % points.size()];
-    const Real w = cross_z<Dim>(a, b);
+    const Real w = cross<2>(a, b);
     area += w / 2;
     c[0] += (a[0] + b[0]) * w / 6;
     c[1] += (a[1] + b[1]) * w / 6;
@@ -69,10 +69,11 @@ std::pair<Real, Vec<Dim>> polygon_area_centroid(const std::vector<Vec<Dim>>& poi
 /// times a density, the moment of inertia per unit span.
 template <int Dim>
 Real polygon_polar_moment(const std::vector<Vec<Dim>>& points, const Vec<Dim>& about) {
+  static_assert(Dim == 2, "a polygon of the x-y plane");
   Real ixx = 0, iyy = 0;
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Vec<Dim> a = points[k] - about, b = points[(k + 1) % points.size()] - about;
-    const Real w = cross_z<Dim>(a, b);
+    const Real w = cross<2>(a, b);
     iyy += w * (a[0] * a[0] + a[0] * b[0] + b[0] * b[0]) / 12;
     ixx += w * (a[1] * a[1] + a[1] * b[1] + b[1] * b[1]) / 12;
   }
@@ -82,6 +83,7 @@ Real polygon_polar_moment(const std::vector<Vec<Dim>>& points, const Vec<Dim>& a
 /// The area of a closed counter-clockwise polygon below the level y [m^2] (its part with y' < y).
 template <int Dim>
 Real polygon_area_below(const std::vector<Vec<Dim>>& points, Real level) {
+  static_assert(Dim == 2, "a polygon of the x-y plane");
   std::vector<Vec<Dim>> clipped;
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Vec<Dim>& a = points[k];

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "mps/boundary/wall_motion.hpp"
-#include "mps/core/planar.hpp"
+#include "mps/core/rigid_frame.hpp"
 
 namespace mps {
 
@@ -91,15 +91,15 @@ SurfaceCrossing crossing(const Wall<Dim>& wall, const Vec<Dim>& from, const Vec<
         continue;
       const Vec<2> e = b - a;
       // path from + t d meets segment a + u e: solve with 2D cross products
-      const Real denominator = cross_z<2>(d, e);
+      const Real denominator = cross<2>(d, e);
       if (denominator == 0) continue;  // parallel
       const Vec<2> w = a - from;
-      const Real t = cross_z<2>(w, e) / denominator;
-      const Real u = cross_z<2>(w, d) / denominator;
+      const Real t = cross<2>(w, e) / denominator;
+      const Real u = cross<2>(w, d) / denominator;
       if (!(t > 0 && t <= 1 && u >= 0 && u <= 1) || !(t < first)) continue;
       // the side `from` lies on: the solid is on the right of e when solid_on_right (cross(e, x - a) < 0); a
       // path that ends on the surface has crossed it (t = 1), one that starts there has not (t = 0)
-      const Real side = cross_z<2>(e, from - a);
+      const Real side = cross<2>(e, from - a);
       const bool from_fluid = wall.solid_on_right ? side > 0 : side < 0;
       first = t;
       found = from_fluid ? SurfaceCrossing::into_solid : SurfaceCrossing::out_of_solid;

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "mps/core/planar.hpp"
+#include "mps/core/rigid_frame.hpp"
 
 namespace mps {
 
@@ -168,33 +168,54 @@ inline void Absorption::advance(const MotionLaw& law, Real t, Real dt, Real meas
   corrections.push_back(c + dt * velocity);
 }
 
-/// A rigid motion of a wall: x(t) = rest + s(t) e (translation), or the rest position turned by the angle
-/// s(t) about the hinge, counter-clockwise positive in the x-y plane (rotation; in 3D about the axis through
-/// the hinge along z).
+/// A rigid motion of a wall: a frame (core/rigid_frame.hpp) that translates, x(t) = rest + s(t) e, or turns
+/// about the hinge by the angle s(t) about `axis` (in 2D counter-clockwise positive in the x-y plane; in 3D
+/// about the axis through the hinge, by default -y, so that a flap across a 3D tank's width turns in its x-z
+/// plane as the 2D flap does in its x-y plane).
 template <int Dim>
 struct WallMotion {
   enum class Kind { translation, rotation };
   Kind kind = Kind::translation;
   Vec<Dim> direction = Vec<Dim>::UnitX();  ///< unit vector e of a translation
   Vec<Dim> hinge = Vec<Dim>::Zero();       ///< the point a rotation turns about [m]
+  Angular<Dim> axis = default_axis();      ///< unit axis of a rotation
   MotionLaw law;
 
+  /// The wall's frame at time t: its reference point (the hinge of a rotation, the origin of a
+  /// translation), orientation and velocities.
+  RigidFrame<Dim> frame(Real t) const {
+    const Real s = law.value(t), rate = law.rate(t);
+    RigidFrame<Dim> f;
+    if (kind == Kind::translation) {
+      f.position = s * direction;
+      f.velocity = rate * direction;
+    } else {
+      f.position = hinge;
+      f.orientation = Orientation<Dim>::about(Angular<Dim>(s * axis));
+      f.omega = rate * axis;
+    }
+    return f;
+  }
   /// Position and velocity at time t of the wall's point that is at `rest` when s = 0.
   std::pair<Vec<Dim>, Vec<Dim>> place(const Vec<Dim>& rest, Real t) const {
-    const Real s = law.value(t), rate = law.rate(t);
-    if (kind == Kind::translation) return {rest + s * direction, rate * direction};
-    const Vec<Dim> x = hinge + mps::turn<Dim>(Vec<Dim>(rest - hinge), s);
-    return {x, spin<Dim>(rate, Vec<Dim>(x - hinge))};
+    const RigidFrame<Dim> f = frame(t);
+    const Vec<Dim> x = f.place(kind == Kind::translation ? rest : Vec<Dim>(rest - hinge));
+    return {x, f.velocity_at(Vec<Dim>(x - f.position))};
   }
   /// The point at rest that is at x at time t (the inverse of `place`).
   Vec<Dim> rest_of(const Vec<Dim>& x, Real t) const {
-    const Real s = law.value(t);
-    if (kind == Kind::translation) return x - s * direction;
-    return hinge + mps::turn<Dim>(Vec<Dim>(x - hinge), -s);
+    const Vec<Dim> offset = frame(t).offset_of(x);
+    return kind == Kind::translation ? offset : Vec<Dim>(hinge + offset);
   }
   /// A direction at rest (a wall normal) turned with the wall at time t.
-  Vec<Dim> turn(const Vec<Dim>& n, Real t) const {
-    return kind == Kind::translation ? n : mps::turn<Dim>(n, law.value(t));
+  Vec<Dim> turn(const Vec<Dim>& n, Real t) const { return frame(t).orientation.apply(n); }
+
+ private:
+  static Angular<Dim> default_axis() {
+    if constexpr (Dim == 2)
+      return 1;
+    else
+      return -Vec<3>::UnitY();
   }
 };
 

@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "mps/core/error.hpp"
-#include "mps/core/planar.hpp"
+#include "mps/core/rigid_frame.hpp"
 
 namespace mps {
 
@@ -194,7 +194,7 @@ std::string reversed_side_hint(const Geometry<2>& g, const FluidRectangle& block
 }  // namespace
 
 Vec<2> placed(const BodyShape& body, const Vec<2>& x) {
-  return body.centre + turn<2>(Vec<2>(x - body.centre), body.angle);
+  return body.centre + Orientation<2>{body.angle}.apply(Vec<2>(x - body.centre));
 }
 
 std::vector<Vec<2>> placed_outline(const BodyShape& body) {

@@ -18,9 +18,7 @@ constexpr Real degree = std::numbers::pi / 180;
 
 /// True when segments ab and cd cross at a point inside both.
 bool segments_cross(const Vec<2>& a, const Vec<2>& b, const Vec<2>& c, const Vec<2>& d) {
-  const auto side = [](const Vec<2>& p, const Vec<2>& q, const Vec<2>& r) {
-    return cross_z<2>(q - p, r - p);
-  };
+  const auto side = [](const Vec<2>& p, const Vec<2>& q, const Vec<2>& r) { return cross<2>(q - p, r - p); };
   const Real d1 = side(c, d, a), d2 = side(c, d, b), d3 = side(a, b, c), d4 = side(a, b, d);
   return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }

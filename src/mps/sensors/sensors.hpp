@@ -533,29 +533,35 @@ Real measure(const Sensor<Dim>& sensor, const ParticleSet<Dim>& p, Real l0, Real
   return std::visit(
       detail::Overloaded{
           [&](const BodySensor& b) -> Real {
-            constexpr Real degrees = 180 / 3.14159265358979323846;
-            const BodyState<Dim>& s = bodies[b.body];
-            switch (b.quantity) {
-              case BodySensor::Quantity::sway:
-                return s.centre[0] - b.start_x;
-              case BodySensor::Quantity::heave:
-                return s.centre[1] - b.start_y;
-              case BodySensor::Quantity::roll:
-                return -(b.start_angle + s.angle) * degrees;
-              case BodySensor::Quantity::vx:
-                return s.velocity[0];
-              case BodySensor::Quantity::vy:
-                return s.velocity[1];
-              case BodySensor::Quantity::roll_rate:
-                return -s.omega * degrees;
-              case BodySensor::Quantity::fx:
-                return s.force[0];
-              case BodySensor::Quantity::fy:
-                return s.force[1];
-              case BodySensor::Quantity::moment:
-                return s.moment;
+            if constexpr (Dim == 2) {
+              constexpr Real degrees = 180 / 3.14159265358979323846;
+              const BodyState<Dim>& s = bodies[b.body];
+              const RigidFrame<Dim>& f = s.frame;
+              switch (b.quantity) {
+                case BodySensor::Quantity::sway:
+                  return f.position[0] - b.start_x;
+                case BodySensor::Quantity::heave:
+                  return f.position[1] - b.start_y;
+                case BodySensor::Quantity::roll:
+                  return -(b.start_angle + f.orientation.angle) * degrees;
+                case BodySensor::Quantity::vx:
+                  return f.velocity[0];
+                case BodySensor::Quantity::vy:
+                  return f.velocity[1];
+                case BodySensor::Quantity::roll_rate:
+                  return -f.omega * degrees;
+                case BodySensor::Quantity::fx:
+                  return s.force[0];
+                case BodySensor::Quantity::fy:
+                  return s.force[1];
+                case BodySensor::Quantity::moment:
+                  return s.moment;
+              }
+              return 0;
+            } else {
+              (void)b;  // the case reader refuses body sensors in 3D (no 3D bodies yet)
+              return std::numeric_limits<Real>::quiet_NaN();
             }
-            return 0;
           },
           [&](const PressureProbe<Dim>& probe) -> Real {
             const auto s = ordered_sum<detail::SumCount>(n, [&](Index i) {

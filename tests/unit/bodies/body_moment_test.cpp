@@ -94,7 +94,7 @@ struct Hydrostatic {
   Vec<2> gradient(const Vec<2>& x) const { return x[1] < level ? Vec<2>(0, -rho * g) : Vec<2>(0, 0); }
   Loads exact(const std::vector<Vec<2>>& outline, Vec<2> about) const {
     const auto [area, centroid] = polygon_area_centroid<2>(below(outline, level));
-    return {{0, rho * g * area}, cross_z<2>(Vec<2>(centroid - about), Vec<2>(0, rho * g * area))};
+    return {{0, rho * g * area}, cross<2>(Vec<2>(centroid - about), Vec<2>(0, rho * g * area))};
   }
 };
 
@@ -159,7 +159,7 @@ TEST(BodyMoment, ALinearPressureFieldGivesTheExactForceAndMoment) {
       BodyShape shape{{}, centre + offset, tilt};
       for (const auto& x : outline) shape.outline.push_back(centre + x);
       const auto [area, centroid] = polygon_area_centroid<2>(placed_outline(shape));
-      const Loads exact{-area * grad, -area * cross_z<2>(Vec<2>(centroid - centre - offset), grad)};
+      const Loads exact{-area * grad, -area * cross<2>(Vec<2>(centroid - centre - offset), grad)};
       const Loads model =
           model_loads(outline, centre, tilt, offset, 0.5, l0, field, [&](const Vec<2>&) { return grad; });
       expect_loads(model, exact, area * grad.norm(), std::abs(exact.moment),
@@ -175,7 +175,7 @@ TEST(BodyIntegration, APrescribedMomentHistoryGivesTheExactRoll) {
   body.mass = 3.4;
   body.inertia = 3.54e-3;
   BodyState<2> state;
-  state.centre = {2.11, 0.391};
+  state.frame.position = {2.11, 0.391};
   const Real m0 = 0.05, w = 2 * std::numbers::pi / 0.5, dt = 1e-4;
   const int steps = 5000;
   Real omega = 0, theta = 0;  // the double sum of symplectic Euler
@@ -190,9 +190,9 @@ TEST(BodyIntegration, APrescribedMomentHistoryGivesTheExactRoll) {
   }
   const Real t = steps * dt;
   const Real exact = m0 / (body.inertia * w * w) * (w * t - std::sin(w * t));
-  EXPECT_NEAR(state.angle, theta, 1e-12 * std::abs(theta));
-  EXPECT_NEAR(state.angle, exact, 0.005 * std::abs(exact));
-  EXPECT_EQ(state.centre, Vec<2>(2.11, 0.391));
+  EXPECT_NEAR(state.frame.orientation.angle, theta, 1e-12 * std::abs(theta));
+  EXPECT_NEAR(state.frame.orientation.angle, exact, 0.005 * std::abs(exact));
+  EXPECT_EQ(state.frame.position, Vec<2>(2.11, 0.391));
 }
 
 // The coupling of sway and roll about the centre of mass: a pressure on one particle of the top face of a
@@ -233,12 +233,12 @@ TEST(BodyIntegration, AnOffCentreLoadSwaysHeavesAndRollsTheBodyAboutItsCentreOfM
   EXPECT_NEAR(s.force[0], 0, 1e-12);
   EXPECT_NEAR(s.force[1], -pressure * l0,
               1e-9);  // its part of the top face is l0 long; the normal points down
-  EXPECT_NEAR(s.moment, cross_z<2>(Vec<2>(foot - centre), s.force), 1e-12);
+  EXPECT_NEAR(s.moment, cross<2>(Vec<2>(foot - centre), s.force), 1e-12);
   EXPECT_LT(s.moment, 0);  // pushed down right of the centre: it turns clockwise
-  EXPECT_NEAR(s.velocity[1], dt * s.force[1] / body.mass, 1e-15);
-  EXPECT_NEAR(s.omega, dt * s.moment / body.inertia, 1e-15);
-  EXPECT_NEAR(s.centre[1] - centre[1], dt * s.velocity[1], 1e-15);
-  EXPECT_NEAR(s.angle, dt * s.omega, 1e-15);
+  EXPECT_NEAR(s.frame.velocity[1], dt * s.force[1] / body.mass, 1e-15);
+  EXPECT_NEAR(s.frame.omega, dt * s.moment / body.inertia, 1e-15);
+  EXPECT_NEAR(s.frame.position[1] - centre[1], dt * s.frame.velocity[1], 1e-15);
+  EXPECT_NEAR(s.frame.orientation.angle, dt * s.frame.omega, 1e-15);
 }
 
 }  // namespace

@@ -91,13 +91,13 @@ TEST(RigidBodies, WithoutPressureABodyFallsFreelyUnlessItsHeaveIsHeld) {
   const Real dt = 1e-3;
   for (int k = 0; k < 100; ++k) s.advance(dt, {0, -9.81}, none);
   const auto& state = s.bodies.states()[0];
-  EXPECT_NEAR(state.velocity[1], -9.81 * 0.1, 1e-12);
+  EXPECT_NEAR(state.frame.velocity[1], -9.81 * 0.1, 1e-12);
   // symplectic Euler: y = -g dt^2 k (k + 1) / 2 after k steps
-  EXPECT_NEAR(state.centre[1] - 0.525, -9.81 * dt * dt * 100 * 101 / 2, 1e-12);
-  EXPECT_NEAR(state.velocity[0], 0, 1e-15);
+  EXPECT_NEAR(state.frame.position[1] - 0.525, -9.81 * dt * dt * 100 * 101 / 2, 1e-12);
+  EXPECT_NEAR(state.frame.velocity[0], 0, 1e-15);
   OneBody held({0.0, 0.5}, {0.1, 0.55}, 3.4, BodyFreedom{true, false, true});
   for (int k = 0; k < 100; ++k) held.advance(dt, {0, -9.81}, none);
-  EXPECT_EQ(held.bodies.states()[0].centre[1], 0.525);
+  EXPECT_EQ(held.bodies.states()[0].frame.position[1], 0.525);
 }
 
 TEST(RigidBodies, ParticlesMoveRigidlyAndCarryTheRigidVelocity) {
@@ -110,13 +110,13 @@ TEST(RigidBodies, ParticlesMoveRigidlyAndCarryTheRigidVelocity) {
     s.advance(1e-3, {0, 0}, none);
   }
   const auto& state = s.bodies.states()[0];
-  EXPECT_GT(std::abs(state.omega), 0);
+  EXPECT_GT(std::abs(state.frame.omega), 0);
   for (Index i = 0; i < s.p.size(); ++i) {
     for (Index j = i + 1; j < s.p.size(); j += 17)
       EXPECT_NEAR((s.p.position[i] - s.p.position[j]).norm(), (before[s.p.id[i]] - before[s.p.id[j]]).norm(),
                   1e-12);
-    const Vec<2> r = s.p.position[i] - state.centre;
-    EXPECT_NEAR((s.p.velocity[i] - state.velocity - spin<2>(state.omega, r)).norm(), 0, 1e-12);
+    const Vec<2> r = s.p.position[i] - state.frame.position;
+    EXPECT_NEAR((s.p.velocity[i] - state.frame.velocity - spin<2>(state.frame.omega, r)).norm(), 0, 1e-12);
   }
 }
 
@@ -133,7 +133,7 @@ TEST(RigidBodies, AContactStopsABodyFallingOntoAFloor) {
   }
   EXPECT_GT(contacts, 0);
   EXPECT_GT(lowest, -0.005 + 0.5 * l0);  // never through the floor's first layer
-  EXPECT_LT(std::abs(s.bodies.states()[0].velocity[1]), 0.05);
+  EXPECT_LT(std::abs(s.bodies.states()[0].frame.velocity[1]), 0.05);
 }
 
 }  // namespace
