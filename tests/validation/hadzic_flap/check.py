@@ -54,7 +54,9 @@ t2, eta2 = measured("wave_gauge_x2.66")
 span2 = (d["t"] >= t2[0]) & (d["t"] <= t2[-1])
 h2_m, crest2_m = largest_wave(t2, eta2)
 h2_s, crest2_s = largest_wave(d["t"][span2], d["G2"][span2])
-c.report("x = 2.66 m: largest crest-to-trough height [m]", f"{h2_s:.4f} / {h2_m:.4f} ({100 * (h2_s - h2_m) / h2_m:+.1f}%)")
+c.report("x = 2.66 m: largest crest-to-trough height [m]",
+         f"{h2_s:.4f} / {h2_m:.4f} ({100 * (h2_s - h2_m) / h2_m:+.1f}%)" if np.isfinite(h2_s) else
+         f"no whole wave in the run (it ends at {d['t'][-1]:.2f} s) / {h2_m:.4f}")
 c.report("x = 2.66 m: time of the main crest [s]", f"{crest2_s:.3f} / {crest2_m:.3f} ({crest2_s - crest2_m:+.3f})")
 
 plt = v.pyplot()
