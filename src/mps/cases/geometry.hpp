@@ -47,9 +47,15 @@ struct BodyShape {
 /// A tank: its faces are the inner faces of the box lower..upper (the floor and four sides, open at the
 /// top), its layers outside. An obstacle: a solid box standing in the fluid, its faces the box's outer
 /// faces and its layers inside; the face it stands on (within l0 / 2 of a tank's floor) has none.
+/// A column: a solid vertical prism standing in the fluid, a convex polygon of the x-y plane from z =
+/// lower[2] to upper[2] (lower and upper then bound it), its layers inside on rings (m + 1/2) l0 behind its
+/// sides, each ring's particles spaced evenly along it (the ring's perimeter over the nearest whole number of
+/// l0), so that a cylinder (a polygon of many sides) has the same spacing all round; its top has layers, and
+/// its bottom too unless it stands on the floor.
 struct WallBox {
   Vec<3> lower = Vec<3>::Zero(), upper = Vec<3>::Zero();  ///< [m]
   bool obstacle = false;                                  ///< solid inside (else a tank, solid outside)
+  std::vector<Vec<2>> outline;  ///< a column's cross-section, convex, counter-clockwise [m]; empty: a box
   int wall_layers = 1;
   int dummy_layers = 2;
   std::string label;  ///< how messages name it

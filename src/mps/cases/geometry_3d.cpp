@@ -54,6 +54,78 @@ std::vector<Real> lattice_axis(Real lower, Real upper, Real l0) {
   return out;
 }
 
+/// The part of the convex counter-clockwise polygon `poly` at least d inside every side of `outline` (the
+/// sides' lines moved inwards by d, each clipping the polygon: Sutherland-Hodgman); empty when nothing is
+/// left.
+std::vector<Vec<2>> inset(const std::vector<Vec<2>>& outline, Real d) {
+  std::vector<Vec<2>> poly = outline;
+  for (std::size_t k = 0; k < outline.size() && !poly.empty(); ++k) {
+    const Vec<2> a = outline[k], t = (outline[(k + 1) % outline.size()] - a).normalized();
+    const Vec<2> inward(-t[1], t[0]);
+    const auto depth = [&](const Vec<2>& x) { return (x - a).dot(inward) - d; };  // >= 0: kept
+    std::vector<Vec<2>> out;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const Vec<2> p = poly[i], q = poly[(i + 1) % poly.size()];
+      const Real dp = depth(p), dq = depth(q);
+      if (dp >= 0) out.push_back(p);
+      if ((dp >= 0) != (dq >= 0)) out.push_back(p + dp / (dp - dq) * (q - p));
+    }
+    poly = std::move(out);
+  }
+  return poly.size() < 3 ? std::vector<Vec<2>>{} : poly;
+}
+
+/// Points spaced evenly along a closed polygon: its perimeter over the nearest whole number of l0, the first
+/// half a spacing from its first vertex; one point, its centroid, when the perimeter is shorter than l0.
+std::vector<Vec<2>> along(const std::vector<Vec<2>>& poly, Real l0) {
+  Real perimeter = 0;
+  for (std::size_t k = 0; k < poly.size(); ++k) perimeter += (poly[(k + 1) % poly.size()] - poly[k]).norm();
+  if (perimeter < l0) {
+    Vec<2> c = Vec<2>::Zero();
+    for (const auto& x : poly) c += x;
+    return {c / static_cast<Real>(poly.size())};
+  }
+  const auto [n, s] = face_spacing(perimeter, l0);
+  std::vector<Vec<2>> out;
+  std::size_t k = 0;
+  Real start = 0;  // the arc length at poly[k]
+  for (long i = 0; i < n; ++i) {
+    const Real arc = (static_cast<Real>(i) + 0.5) * s;
+    Real length = (poly[(k + 1) % poly.size()] - poly[k]).norm();
+    while (arc > start + length && k + 1 < poly.size()) {
+      start += length;
+      ++k;
+      length = (poly[(k + 1) % poly.size()] - poly[k]).norm();
+    }
+    const Real w = length > 0 ? std::min<Real>(1, (arc - start) / length) : 0;
+    out.push_back(poly[k] + w * (poly[(k + 1) % poly.size()] - poly[k]));
+  }
+  return out;
+}
+
+/// A column's first ring, side by side: on each side its length over the nearest whole number of l0 (at least
+/// one) apart, l0 / 2 behind it, as a box's face has them, so that each stands for its side's length over
+/// their number (the wall sensors' rule).
+std::vector<Vec<2>> first_ring(const std::vector<Vec<2>>& outline, Real l0) {
+  std::vector<Vec<2>> out;
+  for (std::size_t k = 0; k < outline.size(); ++k) {
+    const Vec<2> a = outline[k], e = outline[(k + 1) % outline.size()] - a;
+    const Vec<2> t = e.normalized(), inward(-t[1], t[0]);
+    const auto [n, s] = face_spacing(e.norm(), l0);
+    for (long i = 0; i < n; ++i) out.push_back(a + (static_cast<Real>(i) + 0.5) * s * t + (l0 / 2) * inward);
+  }
+  return out;
+}
+
+/// Whether x lies within the column's outline grown by `margin` (its signed distance to every side below it).
+bool in_outline(const std::vector<Vec<2>>& outline, const Vec<2>& x, Real margin) {
+  for (std::size_t k = 0; k < outline.size(); ++k) {
+    const Vec<2> a = outline[k], t = (outline[(k + 1) % outline.size()] - a).normalized();
+    if ((x - a).dot(Vec<2>(-t[1], t[0])) <= -margin) return false;
+  }
+  return true;
+}
+
 /// Whether a wall box is an obstacle resting on a tank's floor (its bottom face then has no layers).
 bool rests_on_floor(const Geometry<3>& g, const WallBox& w, Real l0) {
   for (const auto& t : g.walls)
@@ -113,6 +185,31 @@ ParticleSet<3> build_particles(const Geometry<3>& g, Real l0) {
             const int layer = std::max({lx, ly, lz});
             if (layer >= 0) p.add(Vec<3>(x, y, z), kind_of(layer), group);
           }
+    } else if (!w.outline.empty()) {
+      // a column: ring m at (m + 1/2) l0 inside its sides, down to the last ring that has room; every ring
+      // at the levels within the layers of its top (and bottom), the outer rings at every level
+      const bool on_floor = rests_on_floor(g, w, l0);
+      std::vector<std::vector<Vec<2>>> rings{first_ring(w.outline, l0)};
+      for (int m = 1;; ++m) {
+        const auto ring = inset(w.outline, (m + 0.5) * l0);
+        if (ring.empty()) break;
+        rings.push_back(along(ring, l0));
+      }
+      for (Real z : face_axis(w.lower[2], w.upper[2], l0)) {
+        NearPoints level(l0 / 2);  // where two sides meet at a right angle their end particles coincide
+        for (std::size_t m = 0; m < rings.size(); ++m) {
+          Real d = std::min((static_cast<Real>(m) + 0.5) * l0, w.upper[2] - z);
+          if (!on_floor) d = std::min(d, z - w.lower[2]);
+          const int layer = static_cast<int>(std::floor(d / l0));
+          if (layer >= layers) continue;
+          for (const Vec<2>& x : rings[m]) {
+            const Vec<3> r(x[0], x[1], z);
+            if (level.near(r)) continue;
+            level.add(r);
+            p.add(r, kind_of(layer), group);
+          }
+        }
+      }
     } else {
       const bool on_floor = rests_on_floor(g, w, l0);
       const auto xs = face_axis(w.lower[0], w.upper[0], l0);
@@ -152,7 +249,8 @@ ParticleSet<3> build_particles(const Geometry<3>& g, Real l0) {
                                     r[1] - w.lower[1] >= clear && w.upper[1] - r[1] >= clear &&
                                     r[2] - w.lower[2] >= clear);
             } else if (((r.array() > w.lower.array() - clear) && (r.array() < w.upper.array() + clear))
-                           .all()) {
+                           .all() &&
+                       (w.outline.empty() || in_outline(w.outline, Vec<2>(x, y), clear))) {
               in_obstacle = true;
               obstacle = w.label;
             }

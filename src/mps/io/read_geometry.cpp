@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -321,6 +322,61 @@ std::vector<WallFace> box_faces(const WallBox& b, bool with_bottom) {
   return faces;
 }
 
+/// A column's faces: its sides, each with its normal into the fluid (outwards; its outline
+/// counter-clockwise). Its top is above the water and it stands on the floor (the reader makes sure), so
+/// neither is a face.
+std::vector<WallFace> column_faces(const WallBox& b) {
+  std::vector<WallFace> faces;
+  const Vec<3> height(0, 0, b.upper[2] - b.lower[2]);
+  for (std::size_t k = 0; k < b.outline.size(); ++k) {
+    const Vec<2> a = b.outline[k], e = b.outline[(k + 1) % b.outline.size()] - a;
+    const Vec<2> t = e.normalized();
+    faces.push_back({Vec<3>(a[0], a[1], b.lower[2]), Vec<3>(e[0], e[1], 0), height, Vec<3>(t[1], -t[0], 0)});
+  }
+  return faces;
+}
+
+/// A column's outline from `points` or from `centre` and `radius` (a regular polygon of `sides` vertices on
+/// the circle, by default the nearest whole number of l0 round it, at least 8, its first side centred on +x),
+/// counter-clockwise; refused unless convex.
+std::vector<Vec<2>> read_outline(TableReader& w, Real l0) {
+  std::vector<Vec<2>> outline;
+  if (w.has("radius") || w.has("centre")) {
+    const Vec<2> centre = w.point<2>("centre", std::nullopt);
+    const Real radius = w.number("radius", std::nullopt, positive);
+    const auto fallback = std::max<std::int64_t>(8, std::llround(2 * std::numbers::pi * radius / l0));
+    const auto sides = w.integer("sides", fallback, between(3, 100000));
+    w.elsewhere("points", "a column given by its centre and radius");
+    for (std::int64_t k = 0; k < sides; ++k) {
+      // the first side centred on +x, facing waves that run along x
+      const Real angle = 2 * std::numbers::pi * (static_cast<Real>(k) - 0.5) / static_cast<Real>(sides);
+      outline.push_back(centre + radius * Vec<2>(std::cos(angle), std::sin(angle)));
+    }
+    return outline;
+  }
+  outline = w.points("points", 3);
+  if (outline.size() < 3) return {};
+  Real area = 0;
+  for (std::size_t k = 0; k < outline.size(); ++k) {
+    if (!((outline[(k + 1) % outline.size()] - outline[k]).norm() > 0)) {
+      w.problem("points", fmt::format("points {} and {} coincide", k, (k + 1) % outline.size()));
+      return {};
+    }
+    area += cross<2>(outline[k], outline[(k + 1) % outline.size()]) / 2;
+  }
+  if (area < 0) std::reverse(outline.begin(), outline.end());
+  for (std::size_t k = 0; k < outline.size(); ++k) {
+    const Vec<2> a = outline[k], b = outline[(k + 1) % outline.size()], c = outline[(k + 2) % outline.size()];
+    if (!(area != 0) || cross<2>(Vec<2>(b - a), Vec<2>(c - b)) < -1e-12 * (b - a).norm() * (c - b).norm()) {
+      w.problem("points", fmt::format("the outline is not convex (at point {}, [{:g}, {:g}]): a column's "
+                                      "cross-section is a convex polygon so far",
+                                      (k + 1) % outline.size(), b[0], b[1]));
+      return {};
+    }
+  }
+  return outline;
+}
+
 }  // namespace
 
 void read_geometry(TableReader g, Case<3>& c) {
@@ -332,19 +388,63 @@ void read_geometry(TableReader g, Case<3>& c) {
   for (std::size_t k = 0; k < walls.size(); ++k) {
     auto& w = walls[k];
     Wall<3> surface = named_wall<3>(w, k, wall_names);
-    enum class Shape { box, obstacle, polyline };
-    const Shape shape =
-        w.choice<Shape>("type", std::nullopt,
-                        {{"box", Shape::box}, {"obstacle", Shape::obstacle}, {"polyline", Shape::polyline}});
+    enum class Shape { box, obstacle, column, polyline };
+    const Shape shape = w.choice<Shape>("type", std::nullopt,
+                                        {{"box", Shape::box},
+                                         {"obstacle", Shape::obstacle},
+                                         {"column", Shape::column},
+                                         {"polyline", Shape::polyline}});
     WallBox box;
     box.wall_layers = static_cast<int>(w.integer("wall_layers", 1, between(1, 10)));
     box.dummy_layers = static_cast<int>(w.integer("dummy_layers", 2, between(0, 10)));
     if (shape == Shape::polyline) {
       w.problem("type",
-                "a 3D case's walls are boxes (type = \"box\", a tank open at the top) and obstacles "
-                "(type = \"obstacle\") so far");
+                "a 3D case's walls are boxes (type = \"box\", a tank open at the top), obstacles "
+                "(type = \"obstacle\") and columns (type = \"column\") so far");
       w.ignore_the_rest();
       good[k] = false;
+    } else if (shape == Shape::column) {
+      box.obstacle = true;
+      box.outline = read_outline(w, l0);
+      const Real bottom = w.number("bottom", std::nullopt), top = w.number("top", std::nullopt);
+      good[k] = !box.outline.empty();
+      for (std::size_t s = 0; good[k] && s < box.outline.size(); ++s)
+        if (const Real length = (box.outline[(s + 1) % box.outline.size()] - box.outline[s]).norm();
+            length < l0 / 2) {
+          w.problem(
+              w.has("radius") ? "sides" : "points",
+              fmt::format("side {} is {:.3g} m long, under l0 / 2: a column's particles stand one a side at "
+                          "least, so its sides are at least l0 / 2 long (fewer sides, or a smaller l0)",
+                          s, length));
+          good[k] = false;
+        }
+      if (!(top > bottom)) {
+        w.problem("top", "must be above bottom");
+        good[k] = false;
+      }
+      Real water = -std::numeric_limits<Real>::infinity();
+      for (const auto& f : c.geometry.fluid) water = std::max(water, f.upper[2]);
+      if (good[k] && !(top > water))
+        w.problem("top",
+                  fmt::format("{:g} m is not above the water's top ({:g} m, the highest fluid box's): a "
+                              "column reaches above the water so far (its top is not a wall face "
+                              "for the sensors and the checks)",
+                              top, water));
+      if (good[k]) {
+        box.lower = Vec<3>(box.outline[0][0], box.outline[0][1], bottom);
+        box.upper = box.lower;
+        for (const Vec<2>& x : box.outline) {
+          box.lower.head<2>() = box.lower.head<2>().cwiseMin(x);
+          box.upper.head<2>() = box.upper.head<2>().cwiseMax(x);
+        }
+        box.upper[2] = top;
+      }
+      for (const char* key : {"min", "max", "open_top"}) w.elsewhere(key, "type = \"box\" or \"obstacle\"");
+      if (w.has("motion")) {
+        w.problem("motion", "moving walls (wave makers) are 2D only so far");
+        w.ignore_the_rest();
+      }
+      w.finish();
     } else {
       box.obstacle = shape == Shape::obstacle;
       box.lower = w.point<3>("min", std::nullopt);
@@ -356,6 +456,8 @@ void read_geometry(TableReader g, Case<3>& c) {
       if (!box.obstacle && !w.boolean("open_top", true))
         w.problem("open_top", "a 3D tank is open at the top so far (open_top = true)");
       if (box.obstacle) w.elsewhere("open_top", "type = \"box\" (a tank)");
+      for (const char* key : {"points", "centre", "radius", "sides", "bottom", "top"})
+        w.elsewhere(key, "type = \"column\"");
       if (w.has("motion")) {
         w.problem("motion", "moving walls (wave makers) are 2D only so far");
         w.ignore_the_rest();
@@ -379,12 +481,18 @@ void read_geometry(TableReader g, Case<3>& c) {
       inside = inside || ((b.lower.array() >= tank.lower.array() - l0 / 2).all() &&
                           (b.upper.head<2>().array() <= tank.upper.head<2>().array() + l0 / 2).all());
     }
+    const bool column = !b.outline.empty();
     if (b.obstacle && any_tank && !inside)
-      walls[k].problem("min",
-                       fmt::format("the obstacle {} does not lie inside a tank's walls (min to max within "
-                                   "a tank's, in x and y, and not below its floor)",
-                                   c.run.walls[k].label()));
-    c.run.walls[k].faces = box_faces(b, !(b.obstacle && on_floor));
+      walls[k].problem(column ? "bottom" : "min",
+                       fmt::format("the {} {} does not lie inside a tank's walls ({} within a tank's, in x "
+                                   "and y, and not below its floor)",
+                                   column ? "column" : "obstacle", c.run.walls[k].label(),
+                                   column ? "its outline" : "min to max"));
+    if (column && !on_floor)
+      walls[k].problem("bottom", fmt::format("a column stands on a tank's floor so far (its bottom {:g} m is "
+                                             "not within l0 / 2 of a floor)",
+                                             b.lower[2]));
+    c.run.walls[k].faces = column ? column_faces(b) : box_faces(b, !(b.obstacle && on_floor));
   }
   g.finish();
 }

@@ -175,7 +175,8 @@ std::string_view unit_of(const Sensor<Dim>& sensor) {
 namespace detail {
 /// "(x, y, z)" with 4 significant digits.
 inline std::string vec_text(const Vec<3>& v) {
-  return fmt::format("({:.4g}, {:.4g}, {:.4g})", v[0], v[1], v[2]);
+  // + 0.0: a component that rounds to zero prints as 0, not -0
+  return fmt::format("({:.4g}, {:.4g}, {:.4g})", v[0] + 0.0, v[1] + 0.0, v[2] + 0.0);
 }
 }  // namespace detail
 
@@ -204,7 +205,13 @@ inline std::string prepare_3d(Sensor<3>& sensor, const ParticleSet<3>& p, std::s
                             detail::vec_text(w.faces[f].normal));
       return text;
     };
+    // the face the point is on; without a normal, faces as near as it (within l0 / 20: an edge) make it
+    // ambiguous, while a neighbour that merely comes within l0 / 2 (a column's next side) does not
+    const auto gap = [&](std::size_t f) { return (w.faces[f].nearest(probe->point) - probe->point).norm(); };
     std::size_t chosen = faces[0];
+    for (std::size_t f : faces)
+      if (gap(f) < gap(chosen)) chosen = f;
+    if (!probe->normal) std::erase_if(faces, [&](std::size_t f) { return gap(f) > gap(chosen) + l0 / 20; });
     if (probe->normal) {
       for (std::size_t f : faces)
         if (w.faces[f].normal.dot(*probe->normal) > w.faces[chosen].normal.dot(*probe->normal)) chosen = f;
@@ -395,7 +402,7 @@ std::string describe(const Sensor<Dim>& sensor, std::span<const Wall<Dim>> walls
                      std::span<const RigidBody<Dim>> bodies) {
   const auto vec = [](const Vec<Dim>& v) {
     std::string text = "(";
-    for (int d = 0; d < Dim; ++d) text += fmt::format("{}{:.4g}", d ? ", " : "", v[d]);
+    for (int d = 0; d < Dim; ++d) text += fmt::format("{}{:.4g}", d ? ", " : "", v[d] + 0.0);  // no -0
     return text + ")";
   };
   return std::visit(

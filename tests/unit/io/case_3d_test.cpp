@@ -208,6 +208,117 @@ max = [0.6, 0.14, 0.1]
                           "geometry.wall[1].min", "does not lie inside a tank"));
 }
 
+// A vertical cylinder: a column of 13 sides (the default, 2 pi r / l0 rounded) round (0.2, 0.1) m of radius
+// 0.04 m, standing on the floor and reaching above the water; its rings inside, the water kept off it, and
+// the wall sensors on its sides reading a hydrostatic field exactly.
+const std::string column = R"(
+[[geometry.wall]]
+name = "pile"
+type = "column"
+centre = [0.2, 0.1]
+radius = 0.04
+bottom = 0.0
+top = 0.3
+[[sensor]]
+name = "Fx_front"
+type = "wall_force"
+wall = "pile"
+component = "fx"
+normal = [1.0, 0.0, 0.0]
+[[sensor]]
+name = "Fx_all"
+type = "wall_force"
+wall = "pile"
+component = "fx"
+[[sensor]]
+name = "P_pile"
+type = "wall_pressure"
+wall = "pile"
+point = [0.24, 0.1, 0.05]
+)";
+
+TEST(Case3d, AColumnStandsInTheTankWithItsRingsInside) {
+  EXPECT_TRUE(has_problem(problems_of(tank + column), "geometry.fluid[0]", "overlaps the obstacle 'pile'"));
+  Case<3> c = std::get<Case<3>>(load_text(tank + column, {"geometry.fluid[0].clip_to_walls=true"}));
+  const Real l0 = 0.02, r = 0.04;
+  const std::size_t sides = 13;
+  ASSERT_EQ(c.run.walls[1].faces.size(), sides);
+  Index pile = 0, wet_inside = 0;
+  for (Index i = 0; i < c.particles.size(); ++i) {
+    const Vec<3>& x = c.particles.position[i];
+    const Real from_axis = std::hypot(x[0] - 0.2, x[1] - 0.1);
+    if (c.particles.group[i] == 1 && c.particles.kind[i] != ParticleKind::fluid) {
+      ++pile;
+      EXPECT_LT(from_axis, r) << "a column particle outside its outline";
+    }
+    if (c.particles.kind[i] == ParticleKind::fluid && from_axis < r * std::cos(M_PI / 13) + l0 / 4)
+      ++wet_inside;
+  }
+  // 15 levels of two rings: the first one a side, l0 / 2 behind it (13); the second 1.5 l0 inside, its
+  // perimeter 13 x 2 (0.0388 - 0.03) tan(pi / 13) = 0.057 m over l0 rounded (3)
+  EXPECT_EQ(pile, 15 * (13 + 3));
+  EXPECT_EQ(wet_inside, 0);
+  // the first ring l0 / 2 behind the faces
+  const Wall<3>& w = c.run.walls[1];
+  for (Index i = 0; i < c.particles.size(); ++i)
+    if (c.particles.group[i] == 1 && c.particles.kind[i] == ParticleKind::wall &&
+        c.particles.position[i][2] < 0.28)
+      EXPECT_NEAR(distance_to(w, c.particles.position[i]), l0 / 2, 1e-12);
+  // a path from the water into its side goes into the solid
+  EXPECT_EQ(crossing(w, Vec<3>(0.25, 0.1, 0.1), Vec<3>(0.235, 0.1, 0.1)), SurfaceCrossing::into_solid);
+  // the hydrostatic field: the sides facing +x (within 45 degrees: the first, centred on the x axis, and the
+  // two either side of it, their normals 27.7 degrees off) are pushed towards -x by rho g h^2 / 2 times the
+  // sum of their lengths times the cosines; the whole column by nothing
+  const Real rho = 1000, g = 9.81, h = 0.2;
+  for (Index i = 0; i < c.particles.size(); ++i)
+    c.particles.pressure[i] = rho * g * std::max<Real>(0, h - c.particles.position[i][2]);
+  std::vector<Real> v;
+  for (const auto& s : c.run.sensors) v.push_back(measure(s, c.particles, l0));
+  const Real side = 2 * r * std::sin(M_PI / sides), step = 2 * M_PI / sides;
+  const Real front = -rho * g * h * h / 2 * side * (1 + 2 * std::cos(step));
+  std::printf(
+      "column of 13 sides in a hydrostatic field: Fx_front %.5f N against %.5f, Fx_all %.2e N, P %.2f Pa\n",
+      v[5], front, v[6], v[7]);
+  EXPECT_NEAR(v[5], front, 0.01 * std::abs(front));
+  EXPECT_NEAR(v[6], 0, 1e-9 * std::abs(front));
+  // the probe at the cylinder's front (0.24, 0.1) at 0.05 m: on the first side, r (1 - cos(pi / 13)) from
+  // its middle
+  EXPECT_NEAR(v[7], rho * g * (h - 0.05), 0.01 * rho * g * (h - 0.05));
+  // what a column refuses
+  const auto refused = [&](const std::string& from, const std::string& to, const std::string& key,
+                           const std::string& part) {
+    std::string text = tank + column;
+    text.replace(text.find(from), from.size(), to);
+    EXPECT_TRUE(has_problem(problems_of(text, {"geometry.fluid[0].clip_to_walls=true"}), key, part))
+        << from << " -> " << to;
+  };
+  refused("top = 0.3", "top = 0.15", "geometry.wall[1].top", "not above the water");
+  refused("bottom = 0.0", "bottom = 0.05", "geometry.wall[1].bottom", "stands on a tank's floor");
+  refused("radius = 0.04", "radius = 0.04\nsides = 40", "geometry.wall[1].sides", "under l0 / 2");
+  refused("centre = [0.2, 0.1]\nradius = 0.04",
+          "points = [[0.15, 0.05], [0.25, 0.05], [0.2, 0.08], [0.25, 0.15], [0.15, 0.15]]",
+          "geometry.wall[1].points", "not convex");
+  refused("centre = [0.2, 0.1]\nradius = 0.04",
+          "points = [[0.15, 0.05], [0.25, 0.05], [0.25, 0.15]]\nmin = [0, 0, 0]", "geometry.wall[1].min",
+          "type = \"box\" or \"obstacle\"");
+  // a square column by its points (clockwise: turned) is a box obstacle's twin: its first ring on the box's
+  // lattice of its faces
+  std::string square = tank + column;
+  const auto swap = [&](const std::string& from, const std::string& to) {
+    square.replace(square.find(from), from.size(), to);
+  };
+  swap("centre = [0.2, 0.1]\nradius = 0.04",
+       "points = [[0.14, 0.04], [0.14, 0.16], [0.26, 0.16], [0.26, 0.04]]");
+  swap("point = [0.24, 0.1, 0.05]", "point = [0.26, 0.1, 0.05]");
+  const Case<3> q = std::get<Case<3>>(load_text(square, {"geometry.fluid[0].clip_to_walls=true"}));
+  Index first = 0;
+  for (Index i = 0; i < q.particles.size(); ++i)
+    if (q.particles.group[i] == 1 && q.particles.kind[i] == ParticleKind::wall &&
+        q.particles.position[i][2] < 0.28)
+      ++first;
+  EXPECT_EQ(first, 14 * (4 * 6 - 4));  // below the top's layer: the 6 x 6 box's outer ring, corners once
+}
+
 TEST(Case3d, WhatA3dCaseRefusesNamesItsKey) {
   // a 2D point in a 3D case, and a 3D point in a 2D case
   EXPECT_TRUE(has_problem(problems_of(with("max = [0.4, 0.2, 0.2]", "max = [0.4, 0.2]")),
