@@ -260,10 +260,12 @@ TEST(Case3d, AColumnStandsInTheTankWithItsRingsInside) {
   EXPECT_EQ(wet_inside, 0);
   // the first ring l0 / 2 behind the faces
   const Wall<3>& w = c.run.walls[1];
-  for (Index i = 0; i < c.particles.size(); ++i)
+  for (Index i = 0; i < c.particles.size(); ++i) {
     if (c.particles.group[i] == 1 && c.particles.kind[i] == ParticleKind::wall &&
-        c.particles.position[i][2] < 0.28)
+        c.particles.position[i][2] < 0.28) {
       EXPECT_NEAR(distance_to(w, c.particles.position[i]), l0 / 2, 1e-12);
+    }
+  }
   // a path from the water into its side goes into the solid
   EXPECT_EQ(crossing(w, Vec<3>(0.25, 0.1, 0.1), Vec<3>(0.235, 0.1, 0.1)), SurfaceCrossing::into_solid);
   // the hydrostatic field: the sides facing +x (within 45 degrees: the first, centred on the x axis, and the
