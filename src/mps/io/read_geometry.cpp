@@ -21,54 +21,88 @@ namespace {
 
 constexpr Real degree = std::numbers::pi / 180;
 
-/// Which way a wave maker first moves: "into the water" or "away from the water" (the side of its first
-/// segment the solid is not on), judged at the wall's point farthest from the hinge (any point of a piston)
-/// when it has first moved by a micrometre; "" when it does not move before `end`.
-std::string first_move(const Wall<2>& wall, Real end) {
-  if (!wall.motion || wall.points.size() < 2 || !(end > 0)) return "";
-  const WallMotion<2>& motion = *wall.motion;
+/// The points of a wall's surface at rest: a 2D polyline's vertices, a 3D wall's face corners.
+std::vector<Vec<2>> surface_points(const Wall<2>& wall) {
+  return wall.points;
+}
+std::vector<Vec<3>> surface_points(const Wall<3>& wall) {
+  std::vector<Vec<3>> out;
+  for (const WallFace& f : wall.faces)
+    for (const Vec<3>& x : {f.origin, Vec<3>(f.origin + f.edge_u), Vec<3>(f.origin + f.edge_v),
+                            Vec<3>(f.origin + f.edge_u + f.edge_v)})
+      out.push_back(x);
+  return out;
+}
+
+/// The unit vector from a wave maker into the water at rest. 2D: off its first segment, on the side the
+/// solid is not on; 3D (a paddle, a box obstacle moving along `direction`): along the direction, towards the
+/// fluid boxes' centre.
+std::optional<Vec<2>> into_water(const Case<2>&, const Wall<2>& wall, const Vec<2>&) {
+  if (wall.points.size() < 2) return std::nullopt;
   const Vec<2> tangent = (wall.points[1] - wall.points[0]).normalized();
-  const Vec<2> into_water =
-      wall.solid_on_right ? Vec<2>(-tangent[1], tangent[0]) : Vec<2>(tangent[1], -tangent[0]);
-  Vec<2> far = wall.points[0];
-  for (const auto& x : wall.points)
+  return wall.solid_on_right ? Vec<2>(-tangent[1], tangent[0]) : Vec<2>(tangent[1], -tangent[0]);
+}
+std::optional<Vec<3>> into_water(const Case<3>& c, const Wall<3>& wall, const Vec<3>& direction) {
+  if (wall.faces.empty() || c.geometry.fluid.empty()) return std::nullopt;
+  Vec<3> fluid = Vec<3>::Zero(), paddle = Vec<3>::Zero();
+  for (const auto& b : c.geometry.fluid) fluid += (b.lower + b.upper) / 2;
+  fluid /= static_cast<Real>(c.geometry.fluid.size());
+  const auto points = surface_points(wall);
+  for (const auto& x : points) paddle += x;
+  paddle /= static_cast<Real>(points.size());
+  return (fluid - paddle).dot(direction) >= 0 ? direction : Vec<3>(-direction);
+}
+
+/// Which way a wave maker first moves: "into the water" or "away from the water", judged at the wall's point
+/// farthest from the hinge (any point of a piston) when it has first moved by a micrometre; "" when it does
+/// not move before `end`.
+template <int Dim>
+std::string first_move(const Wall<Dim>& wall, const std::optional<Vec<Dim>>& into, Real end) {
+  const auto points = surface_points(wall);
+  if (!wall.motion || !into || points.empty() || !(end > 0)) return "";
+  const WallMotion<Dim>& motion = *wall.motion;
+  Vec<Dim> far = points[0];
+  for (const auto& x : points)
     if ((x - motion.hinge).norm() > (far - motion.hinge).norm()) far = x;
   for (int k = 1; k <= 20000; ++k) {
-    const Vec<2> moved = motion.place(far, end * k / 20000).first - far;
-    if (moved.norm() > 1e-6) return moved.dot(into_water) > 0 ? "into the water" : "away from the water";
+    const Vec<Dim> moved = motion.place(far, end * k / 20000).first - far;
+    if (moved.norm() > 1e-6) return moved.dot(*into) > 0 ? "into the water" : "away from the water";
   }
   return "";
 }
 
 /// The [geometry.wall.motion] table of wall k: a translation or a rotation by a sine, a target wave or a
-/// series.
-void read_motion(TableReader m, Case<2>& c, Wall<2>& wall, std::size_t k) {
+/// series (3D: a translation of a box obstacle, a paddle, without absorption so far).
+template <int Dim>
+void read_motion(TableReader m, Case<Dim>& c, Wall<Dim>& wall, std::size_t k) {
+  constexpr int up = Dim - 1;  // the vertical axis
   const Real l0 = c.run.step.spacing > 0 ? c.run.step.spacing : 1;
-  WallMotion<2> motion;
+  WallMotion<Dim> motion;
   WaveMakerFacts facts;
   facts.wall = wall.label();
-  motion.kind = m.choice<WallMotion<2>::Kind>(
+  motion.kind = m.choice<typename WallMotion<Dim>::Kind>(
       "type", std::nullopt,
-      {{"translation", WallMotion<2>::Kind::translation}, {"rotation", WallMotion<2>::Kind::rotation}});
-  const bool rotation = motion.kind == WallMotion<2>::Kind::rotation;
+      {{"translation", WallMotion<Dim>::Kind::translation}, {"rotation", WallMotion<Dim>::Kind::rotation}});
+  const bool rotation = motion.kind == WallMotion<Dim>::Kind::rotation;
+  if (Dim == 3 && rotation) m.problem("type", "a 3D wave maker is a piston (type = \"translation\") so far");
   facts.motion = rotation ? "flap" : "piston";
   Real lowest = INFINITY, highest_water = -INFINITY;
-  for (const auto& x : wall.points) lowest = std::min(lowest, x[1]);
-  for (const auto& block : c.geometry.fluid) highest_water = std::max(highest_water, block.upper[1]);
+  for (const auto& x : surface_points(wall)) lowest = std::min(lowest, x[up]);
+  for (const auto& block : c.geometry.fluid) highest_water = std::max(highest_water, block.upper[up]);
   Real unit = 1, sign = 1;  // of a rotation's angles, and + for counter-clockwise
   if (rotation) {
-    motion.hinge = m.point("hinge", std::nullopt);
+    motion.hinge = m.point<Dim>("hinge", std::nullopt);
     sign = m.boolean("clockwise", false) ? -1 : 1;
     unit = m.choice<Real>("angle_unit", "deg", {{"deg", degree}, {"rad", 1.0}});
     const Real off = distance_to(wall, motion.hinge);
-    if (m.has("hinge") && wall.points.size() >= 2 && off > l0)
+    if (m.has("hinge") && !surface_points(wall).empty() && off > l0)
       m.problem("hinge",
                 fmt::format("is {:.3g} m from the wall's surface: a flap turns about a point on itself "
                             "(within l0 = {:g} m)",
                             off, l0));
-    facts.hinge_height = std::max<Real>(0, motion.hinge[1] - lowest);
+    facts.hinge_height = std::max<Real>(0, motion.hinge[up] - lowest);
   } else {
-    const Vec<2> d = m.point("direction", Vec<2>::UnitX());
+    const Vec<Dim> d = m.point<Dim>("direction", Vec<Dim>::UnitX());
     if (!(d.norm() > 0))
       m.problem("direction", "must not be zero");
     else
@@ -186,12 +220,15 @@ void read_motion(TableReader m, Case<2>& c, Wall<2>& wall, std::size_t k) {
   const Real filter = m.number("absorption_filter", period_or_1 / 20, positive);
   const Real window = m.number("absorption_window", 2 * period_or_1, positive);
   const Real from = m.number("absorption_start", period_or_1, non_negative);
-  if (absorbs) {
+  if (absorbs && Dim == 3) {
+    m.problem("absorption", "active absorption is 2D only so far");
+  } else if (absorbs) {
     if (rotation || law == Law::series)
       m.problem("absorption",
                 "active absorption is for a piston (type = \"translation\") moved by law = "
                 "\"sine\" or \"wave\"");
-    else if (facts.stroke > 0 && motion.law.omega > 0 && wall.points.size() >= 2) {
+    else if (const auto into = into_water(c, wall, motion.direction);
+             facts.stroke > 0 && motion.law.omega > 0 && into) {
       const LinearWave wave(facts.period, facts.depth, g);
       auto a = std::make_shared<Absorption>();
       a->progressive = facts.height / (facts.stroke * motion.law.omega);
@@ -201,12 +238,10 @@ void read_motion(TableReader m, Case<2>& c, Wall<2>& wall, std::size_t k) {
       a->drift_time = drift;
       a->window = window;
       a->start = from;
-      const Vec<2> t = (wall.points[1] - wall.points[0]).normalized();
-      const Vec<2> into = wall.solid_on_right ? Vec<2>(-t[1], t[0]) : Vec<2>(t[1], -t[0]);
-      a->into_water = motion.direction.dot(into) >= 0 ? 1 : -1;
+      a->into_water = motion.direction.dot(*into) >= 0 ? 1 : -1;
       Real x = 0;
       for (const auto& point : wall.points) x += point[0];
-      a->gauge_x = x / static_cast<Real>(wall.points.size()) + gauge * into[0];
+      a->gauge_x = x / static_cast<Real>(wall.points.size()) + gauge * (*into)[0];
       a->level = lowest + facts.depth;
       a->half_width = l0;
       motion.law.absorption = a;
@@ -217,7 +252,7 @@ void read_motion(TableReader m, Case<2>& c, Wall<2>& wall, std::size_t k) {
   }
   m.finish();
   wall.motion = motion;
-  facts.first_move = first_move(wall, c.run.time.end);
+  facts.first_move = first_move<Dim>(wall, into_water(c, wall, motion.direction), c.run.time.end);
   c.wave_makers.push_back(facts);
 }
 
@@ -286,7 +321,7 @@ void read_geometry(TableReader g, Case<2>& c) {
     surface.points = line.points;
     surface.closed = line.closed;
     surface.solid_on_right = line.solid_on_right;
-    if (w.has("motion")) read_motion(w.table("motion"), c, surface, k);
+    if (w.has("motion")) read_motion<2>(w.table("motion"), c, surface, k);
     line.moving = surface.motion.has_value();
     w.finish();
     c.run.walls.push_back(std::move(surface));
@@ -385,6 +420,7 @@ void read_geometry(TableReader g, Case<3>& c) {
   std::set<std::string> wall_names;
   auto walls = g.tables("wall");
   std::vector<bool> good(walls.size(), true);
+  std::vector<std::pair<std::size_t, TableReader>> motions;  // of the obstacles that move
   for (std::size_t k = 0; k < walls.size(); ++k) {
     auto& w = walls[k];
     Wall<3> surface = named_wall<3>(w, k, wall_names);
@@ -441,7 +477,7 @@ void read_geometry(TableReader g, Case<3>& c) {
       }
       for (const char* key : {"min", "max", "open_top"}) w.elsewhere(key, "type = \"box\" or \"obstacle\"");
       if (w.has("motion")) {
-        w.problem("motion", "moving walls (wave makers) are 2D only so far");
+        w.problem("motion", "a column does not move so far (a 3D piston is a box obstacle with a motion)");
         w.ignore_the_rest();
       }
       w.finish();
@@ -459,8 +495,14 @@ void read_geometry(TableReader g, Case<3>& c) {
       for (const char* key : {"points", "centre", "radius", "sides", "bottom", "top"})
         w.elsewhere(key, "type = \"column\"");
       if (w.has("motion")) {
-        w.problem("motion", "moving walls (wave makers) are 2D only so far");
-        w.ignore_the_rest();
+        if (box.obstacle) {
+          motions.emplace_back(k, w.table("motion"));  // read once the wall's faces are known
+        } else {
+          w.problem("motion",
+                    "a 3D tank does not move: a 3D piston is a box obstacle (a paddle across the "
+                    "tank) with a motion");
+          w.ignore_the_rest();
+        }
       }
       w.finish();
     }
@@ -494,6 +536,8 @@ void read_geometry(TableReader g, Case<3>& c) {
                                              b.lower[2]));
     c.run.walls[k].faces = column ? column_faces(b) : box_faces(b, !(b.obstacle && on_floor));
   }
+  for (auto& [k, m] : motions)
+    if (good[k]) read_motion<3>(m, c, c.run.walls[k], k);
   g.finish();
 }
 

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <variant>
 
+#include "mps/boundary/moving_walls.hpp"
+#include "mps/boundary/wave_theory.hpp"
 #include "mps/core/error.hpp"
 #include "mps/io/case.hpp"
 #include "mps/sensors/sensors.hpp"
@@ -321,6 +323,71 @@ TEST(Case3d, AColumnStandsInTheTankWithItsRingsInside) {
   EXPECT_EQ(first, 14 * (4 * 6 - 4));  // below the top's layer: the 6 x 6 box's outer ring, corners once
 }
 
+// A 3D piston: a box obstacle across the tank (a paddle) moved by a wave law, read as the 2D piston is (the
+// same linear theory of its stroke), its particles placed by its rigid frame and the rest left alone.
+TEST(Case3d, APaddleAcrossTheTankIsAPiston) {
+  const std::string flume = R"(
+[case]
+dimension = 3
+[particles]
+spacing = 0.02
+[time]
+dt = 1e-3
+end = 2.0
+[[geometry.wall]]
+name = "tank"
+type = "box"
+min = [0.0, 0.0, 0.0]
+max = [1.0, 0.1, 0.3]
+[[geometry.wall]]
+name = "paddle"
+type = "obstacle"
+min = [0.1, 0.0, 0.0]
+max = [0.16, 0.1, 0.3]
+motion = { type = "translation", law = "wave", height = 0.02, period = 1.0 }
+[[geometry.fluid]]
+type = "box"
+min = [0.16, 0.0, 0.0]
+max = [1.0, 0.1, 0.2]
+)";
+  Case<3> c = std::get<Case<3>>(load_text(flume));
+  ASSERT_TRUE(c.run.walls[1].motion.has_value());
+  ASSERT_EQ(c.wave_makers.size(), 1u);
+  const WaveMakerFacts& f = c.wave_makers[0];
+  EXPECT_EQ(f.motion, "piston");
+  EXPECT_NEAR(f.depth, 0.2, 1e-12);  // the water's top above the paddle's foot
+  const LinearWave wave(1.0, 0.2, 9.81);
+  EXPECT_NEAR(f.stroke, 0.02 / piston_height_per_stroke(wave.kh()), 1e-12);
+  EXPECT_EQ(f.first_move, "away from the water");  // s = -A sin(omega t): the piston's convention
+  const WallMotion<3>& m = *c.run.walls[1].motion;
+  MovingWalls<3> moving(c.run.walls, c.particles);
+  ParticleSet<3> p = c.particles;
+  const Real t = 0.3;
+  moving.place(p, t);
+  Index moved = 0;
+  for (Index i = 0; i < p.size(); ++i) {
+    const Vec<3> shift = p.position[i] - c.particles.position[i];
+    if (c.particles.group[i] == 1 && c.particles.kind[i] != ParticleKind::fluid) {
+      ++moved;
+      EXPECT_LT((shift - Vec<3>(m.law.value(t), 0, 0)).norm(), 1e-15);
+      EXPECT_LT((p.velocity[i] - Vec<3>(m.law.rate(t), 0, 0)).norm(), 1e-15);
+    } else {
+      EXPECT_EQ(shift, Vec<3>(0, 0, 0));
+    }
+  }
+  EXPECT_EQ(moved, 3 * 5 * 15);  // 3 x 5 x 15 particles, each within 3 layers of a face
+  EXPECT_LT(m.law.value(t), 0);  // moving back, away from the water, at first
+  // what a 3D wave maker refuses
+  const auto changed = [&](const std::string& from, const std::string& to) {
+    std::string text = flume;
+    return text.replace(text.find(from), from.size(), to);
+  };
+  EXPECT_TRUE(has_problem(problems_of(changed("type = \"translation\"", "type = \"rotation\"")),
+                          "geometry.wall[1].motion.type", "piston"));
+  const std::string absorbing = changed("period = 1.0 }", "period = 1.0, absorption = true }");
+  EXPECT_TRUE(has_problem(problems_of(absorbing), "geometry.wall[1].motion.absorption", "2D only"));
+}
+
 TEST(Case3d, WhatA3dCaseRefusesNamesItsKey) {
   // a 2D point in a 3D case, and a 3D point in a 2D case
   EXPECT_TRUE(has_problem(problems_of(with("max = [0.4, 0.2, 0.2]", "max = [0.4, 0.2]")),
@@ -335,7 +402,7 @@ TEST(Case3d, WhatA3dCaseRefusesNamesItsKey) {
                           "geometry.wall[0].type", "boxes"));
   EXPECT_TRUE(has_problem(problems_of(with("max = [0.4, 0.2, 0.3]",
                                            "max = [0.4, 0.2, 0.3]\nmotion = { type = \"translation\" }")),
-                          "geometry.wall[0].motion", "2D only"));
+                          "geometry.wall[0].motion", "a 3D tank does not move"));
   // a wall probe whose point is on no face, and one on an edge without a normal
   EXPECT_TRUE(has_problem(problems_of(with("point = [0.4, 0.1, 0.05]", "point = [0.3, 0.1, 0.05]")),
                           "sensor[3]", "not on a face"));
