@@ -42,6 +42,7 @@ mps_validation(soak soak long 3600)
 mps_validation(still_water_3d still_water_3d long 1800)
 mps_validation(dam_break_3d_quick dam_break_3d ci 900 --quick)
 mps_validation(dam_break_3d dam_break_3d long 14400)
+mps_validation(piston_3d piston_3d long 3600)
 
 # the case reader under libFuzzer for 30 s (its own clang build in build-fuzz/: tools/fuzz); longer runs by hand
 add_test(NAME fuzz.case_reader COMMAND ${PROJECT_SOURCE_DIR}/tools/fuzz 30)
