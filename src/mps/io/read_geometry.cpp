@@ -379,7 +379,15 @@ std::vector<Vec<2>> read_outline(TableReader& w, Real l0) {
   if (w.has("radius") || w.has("centre")) {
     const Vec<2> centre = w.point<2>("centre", std::nullopt);
     const Real radius = w.number("radius", std::nullopt, positive);
-    const auto fallback = std::max<std::int64_t>(8, std::llround(2 * std::numbers::pi * radius / l0));
+    if (!(radius > 0)) return {};                            // refused by `number` with its reason
+    const Real around = 2 * std::numbers::pi * radius / l0;  // l0 round it
+    if (!(around <= 100000)) {
+      w.problem("radius",
+                fmt::format("{:g} m is {:.3g} l0 round: more than the 100 000 sides a column may have",
+                            radius, around));
+      return {};
+    }
+    const auto fallback = std::max<std::int64_t>(8, std::llround(around));
     const auto sides = w.integer("sides", fallback, between(3, 100000));
     w.elsewhere("points", "a column given by its centre and radius");
     for (std::int64_t k = 0; k < sides; ++k) {
