@@ -417,6 +417,20 @@ std::vector<Vec<2>> read_outline(TableReader& w, Real l0) {
       return {};
     }
   }
+  // every turn to the left and the turns adding up to one full turn: a star (a pentagram's points in order)
+  // turns the same way at every point but twice round
+  Real turning = 0;
+  for (std::size_t k = 0; k < outline.size(); ++k) {
+    const Vec<2> a = outline[k], b = outline[(k + 1) % outline.size()], c = outline[(k + 2) % outline.size()];
+    turning += std::atan2(cross<2>(Vec<2>(b - a), Vec<2>(c - b)), (b - a).dot(c - b));
+  }
+  if (std::abs(turning - 2 * std::numbers::pi) > 1e-6) {
+    w.problem("points",
+              fmt::format("the outline winds {:.3g} times round: a column's cross-section is a convex "
+                          "polygon whose sides do not cross",
+                          turning / (2 * std::numbers::pi)));
+    return {};
+  }
   return outline;
 }
 

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <variant>
 
+#include <fmt/format.h>
+
 #include "mps/boundary/moving_walls.hpp"
 #include "mps/boundary/wave_theory.hpp"
 #include "mps/core/error.hpp"
@@ -302,6 +304,14 @@ TEST(Case3d, AColumnStandsInTheTankWithItsRingsInside) {
   refused("centre = [0.2, 0.1]\nradius = 0.04",
           "points = [[0.15, 0.05], [0.25, 0.05], [0.2, 0.08], [0.25, 0.15], [0.15, 0.15]]",
           "geometry.wall[1].points", "not convex");
+  // a pentagram: every turn to the left, but twice round
+  std::string star = "points = [";
+  for (int k = 0; k < 5; ++k) {
+    const Real angle = 2 * M_PI * (2 * k % 5) / 5;
+    star += fmt::format("{}[{:.6f}, {:.6f}]", k ? ", " : "", 0.2 + 0.05 * std::cos(angle),
+                        0.1 + 0.05 * std::sin(angle));
+  }
+  refused("centre = [0.2, 0.1]\nradius = 0.04", star + "]", "geometry.wall[1].points", "winds 2 times");
   refused("centre = [0.2, 0.1]\nradius = 0.04",
           "points = [[0.15, 0.05], [0.25, 0.05], [0.25, 0.15]]\nmin = [0, 0, 0]", "geometry.wall[1].min",
           "type = \"box\" or \"obstacle\"");
