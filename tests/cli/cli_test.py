@@ -701,6 +701,17 @@ height = 0.1
             return subprocess.Popen([MPS, "run", DAM, "--out", out, "--threads", "2", *self.SHORT, *extra],
                                     stdout=log, stderr=subprocess.STDOUT, text=True)
 
+    def kill_and_resume(self, command, out):
+        """Starts `command` (an `mps run` into `out`), kills it outright once it has written two checkpoints,
+        resumes it on one thread and returns the resume's result (its exit status checked)."""
+        run = subprocess.Popen(command)
+        self.wait_for(run, lambda: os.path.exists(os.path.join(out, "checkpoint.previous.mps")), "two checkpoints")
+        run.kill()
+        run.wait()
+        r = mps("resume", out, "--threads", "1")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return r
+
     def wait_for(self, process, condition, what, limit=600.0):
         # up to ten minutes (it returns as soon as the condition holds): the sanitized build is ten times slower,
         # and a run forced to 2 threads beside another busy process was seen 5 to 46 times slower; one minute
@@ -764,12 +775,7 @@ height = 0.1
         r = mps("run", case, "--out", reference, "--quiet", *coarse)
         self.assertEqual(r.returncode, 0, r.stderr)
         out = os.path.join(self.tmp, "box_killed")
-        run = subprocess.Popen([MPS, "run", case, "--out", out, "--quiet", "--checkpoint-every", "0.04", *coarse])
-        self.wait_for(run, lambda: os.path.exists(os.path.join(out, "checkpoint.previous.mps")), "two checkpoints")
-        run.kill()
-        run.wait()
-        r = mps("resume", out, "--threads", "1")
-        self.assertEqual(r.returncode, 0, r.stderr)
+        r = self.kill_and_resume([MPS, "run", case, "--out", out, "--quiet", "--checkpoint-every", "0.04", *coarse], out)
         self.assertIn("resuming    floating_box from step 80 ", r.stdout)
         self.assert_same_outputs(reference, out)
 
@@ -783,12 +789,7 @@ height = 0.1
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertTrue(mps_results.read_summary(reference)["wave_makers"][0]["absorption"])
         out = os.path.join(self.tmp, "absorbing_killed")
-        run = subprocess.Popen([MPS, "run", case, "--out", out, "--quiet", "--checkpoint-every", "0.12"])
-        self.wait_for(run, lambda: os.path.exists(os.path.join(out, "checkpoint.previous.mps")), "two checkpoints")
-        run.kill()
-        run.wait()
-        r = mps("resume", out, "--threads", "1")
-        self.assertEqual(r.returncode, 0, r.stderr)
+        r = self.kill_and_resume([MPS, "run", case, "--out", out, "--quiet", "--checkpoint-every", "0.12"], out)
         self.assert_same_outputs(reference, out)
 
     def test_a_3d_run_resumes_to_the_same_bits_and_studies(self):
@@ -801,12 +802,7 @@ height = 0.1
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(len(mps_results.read_summary(reference)["checks"]["fastest_fluid_particle"]["position"]), 3)
         out = os.path.join(self.tmp, "still_3d_killed")
-        run = subprocess.Popen([MPS, "run", case, "--out", out, "--checkpoint-every", "0.02", *short])
-        self.wait_for(run, lambda: os.path.exists(os.path.join(out, "checkpoint.previous.mps")), "two checkpoints")
-        run.kill()
-        run.wait()
-        r = mps("resume", out, "--threads", "1")
-        self.assertEqual(r.returncode, 0, r.stderr)
+        r = self.kill_and_resume([MPS, "run", case, "--out", out, "--checkpoint-every", "0.02", *short], out)
         self.assert_same_outputs(reference, out)
         r = mps("study", case, "--schemes", "O-PND", "--dt", "1e-3", "--sensor", "p_bottom", "--out",
                 os.path.join(self.tmp, "study_3d"), "--set", "time.end=0.01", "--set", "output.snapshots=false",

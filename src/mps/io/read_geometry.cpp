@@ -408,21 +408,19 @@ std::vector<Vec<2>> read_outline(TableReader& w, Real l0) {
     area += cross<2>(outline[k], outline[(k + 1) % outline.size()]) / 2;
   }
   if (area < 0) std::reverse(outline.begin(), outline.end());
+  // every turn to the left, and the turns adding up to one full turn: a star (a pentagram's points in order)
+  // turns the same way at every point but twice round
+  Real turning = 0;
   for (std::size_t k = 0; k < outline.size(); ++k) {
     const Vec<2> a = outline[k], b = outline[(k + 1) % outline.size()], c = outline[(k + 2) % outline.size()];
-    if (!(area != 0) || cross<2>(Vec<2>(b - a), Vec<2>(c - b)) < -1e-12 * (b - a).norm() * (c - b).norm()) {
+    const Real turn = cross<2>(Vec<2>(b - a), Vec<2>(c - b));
+    if (!(area != 0) || turn < -1e-12 * (b - a).norm() * (c - b).norm()) {
       w.problem("points", fmt::format("the outline is not convex (at point {}, [{:g}, {:g}]): a column's "
                                       "cross-section is a convex polygon so far",
                                       (k + 1) % outline.size(), b[0], b[1]));
       return {};
     }
-  }
-  // every turn to the left and the turns adding up to one full turn: a star (a pentagram's points in order)
-  // turns the same way at every point but twice round
-  Real turning = 0;
-  for (std::size_t k = 0; k < outline.size(); ++k) {
-    const Vec<2> a = outline[k], b = outline[(k + 1) % outline.size()], c = outline[(k + 2) % outline.size()];
-    turning += std::atan2(cross<2>(Vec<2>(b - a), Vec<2>(c - b)), (b - a).dot(c - b));
+    turning += std::atan2(turn, (b - a).dot(c - b));
   }
   if (std::abs(turning - 2 * std::numbers::pi) > 1e-6) {
     w.problem("points",
