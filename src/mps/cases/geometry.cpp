@@ -53,11 +53,6 @@ class PointSet {
   std::unordered_map<long long, std::vector<Index>> grid_;
 };
 
-struct LayeredPoint {
-  Vec<2> x;
-  int layer;
-};
-
 Vec<2> solid_normal(const Vec<2>& tangent, bool solid_on_right) {
   return solid_on_right ? Vec<2>(tangent[1], -tangent[0]) : Vec<2>(-tangent[1], tangent[0]);
 }
@@ -93,7 +88,8 @@ void fill_corner(const Vec<2>& corner, const Vec<2>& ta, const Vec<2>& tb, bool 
   }
 }
 
-/// Particles of one wall: each segment's layers, plus the corner fill where the solid side is convex.
+}  // namespace
+
 std::vector<LayeredPoint> wall_points(const WallPolyline& w, Real l0) {
   std::vector<LayeredPoint> out;
   const int layers = w.wall_layers + w.dummy_layers;
@@ -122,7 +118,6 @@ std::vector<LayeredPoint> wall_points(const WallPolyline& w, Real l0) {
   return out;
 }
 
-/// True when x lies on the solid side of the wall, judged from the segment nearest to it.
 bool on_solid_side(const WallPolyline& w, const Vec<2>& x) {
   const std::size_t n_points = w.points.size();
   const std::size_t n_segments = w.closed ? n_points : n_points - 1;
@@ -141,6 +136,8 @@ bool on_solid_side(const WallPolyline& w, const Vec<2>& x) {
   }
   return solid;
 }
+
+namespace {
 
 /// True when x lies inside the closed polygon (even-odd rule).
 bool inside_polygon(const std::vector<Vec<2>>& poly, const Vec<2>& x) {

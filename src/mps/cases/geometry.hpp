@@ -52,10 +52,15 @@ struct BodyShape {
 /// sides, each ring's particles spaced evenly along it (the ring's perimeter over the nearest whole number of
 /// l0), so that a cylinder (a polygon of many sides) has the same spacing all round; its top has layers, and
 /// its bottom too unless it stands on the floor.
+/// A profile: a 2D wall polyline in the x-z plane (its points [x, z]), its layers as a 2D wall's, extruded
+/// along y from lower[1] to upper[1] (lower and upper then bound it), its particles along y spaced as a box's
+/// face (the span over the nearest whole number of l0): a beach or a sloping floor across a flume, a
+/// horizontal cylinder when closed.
 struct WallBox {
   Vec<3> lower = Vec<3>::Zero(), upper = Vec<3>::Zero();  ///< [m]
   bool obstacle = false;                                  ///< solid inside (else a tank, solid outside)
   std::vector<Vec<2>> outline;  ///< a column's cross-section, convex, counter-clockwise [m]; empty: a box
+  WallPolyline profile;         ///< a profile's polyline in the x-z plane [m]; no points: not a profile
   int wall_layers = 1;
   int dummy_layers = 2;
   std::string label;  ///< how messages name it
@@ -84,6 +89,20 @@ Vec<2> placed(const BodyShape& body, const Vec<2>& x);
 /// The outline of a body where its particles are.
 std::vector<Vec<2>> placed_outline(const BodyShape& body);
 
+/// A wall particle of a 2D polyline's layers: where it is and its layer (0: the first, l0 / 2 behind the
+/// surface).
+struct LayeredPoint {
+  Vec<2> x;
+  int layer;
+};
+
+/// The particles of one wall polyline's layers: each segment's, its length over the nearest whole number of
+/// l0 apart, plus the corners' fill where the solid side is convex (coincident points not merged).
+std::vector<LayeredPoint> wall_points(const WallPolyline& wall, Real l0);
+
+/// Whether x lies on the solid side of the polyline, judged from the segment nearest to it.
+bool on_solid_side(const WallPolyline& wall, const Vec<2>& x);
+
 /// The polyline of a box whose inner faces are at lower and upper (open at the top when `open_top`).
 WallPolyline box_wall(const Vec<2>& lower, const Vec<2>& upper, bool open_top, int wall_layers,
                       int dummy_layers);
@@ -100,9 +119,11 @@ ParticleSet<2> build_particles(const Geometry<2>& geometry, Real l0);
 
 /// The particles of a 3D geometry at spacing l0 [m]: walls first (group = wall index), then fluid (group =
 /// block index). A tank's layer of a point outside its inner box is the largest of its per-axis layers
-/// (the corners filled), an obstacle's the smallest over its faces. Throws InputError ("geometry.fluid[k]")
-/// for fluid outside the tanks or within 0.25 l0 of an obstacle (closer than 0.75 l0 to its wall particles)
-/// unless the block clips to the walls, and for blocks that hold no particle.
+/// (the corners filled), an obstacle's the smallest over its faces. A profile's particles behind a tank's
+/// faces (where the tank's own layers are: a beach's foot under the floor) are left out. Throws InputError
+/// ("geometry.fluid[k]") for fluid outside the tanks or within 0.25 l0 of an obstacle (closer than 0.75 l0 to
+/// its wall particles), on a profile's solid side or closer than 0.75 l0 to its particles, unless the block
+/// clips to the walls, and for blocks that hold no particle.
 ParticleSet<3> build_particles(const Geometry<3>& geometry, Real l0);
 
 }  // namespace mps

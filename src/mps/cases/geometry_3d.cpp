@@ -166,8 +166,23 @@ class NearPoints {
 
 }  // namespace
 
+/// Whether x lies behind a tank's faces (in its layers or beyond: outside its inner box, or under its floor).
+bool behind_tanks(const Geometry<3>& g, const Vec<3>& x) {
+  bool any = false;
+  for (const auto& t : g.walls) {
+    if (t.obstacle) continue;
+    any = true;
+    if (x[0] >= t.lower[0] && x[0] <= t.upper[0] && x[1] >= t.lower[1] && x[1] <= t.upper[1] &&
+        x[2] >= t.lower[2])
+      return false;
+  }
+  return any;
+}
+
 ParticleSet<3> build_particles(const Geometry<3>& g, Real l0) {
   ParticleSet<3> p;
+  // the fluid keeps 0.75 l0 from a profile's particles, as from a 2D wall's (by wall)
+  std::vector<std::pair<std::size_t, NearPoints>> profiles;
   for (std::size_t k = 0; k < g.walls.size(); ++k) {
     const WallBox& w = g.walls[k];
     const int layers = w.wall_layers + w.dummy_layers;
@@ -175,7 +190,26 @@ ParticleSet<3> build_particles(const Geometry<3>& g, Real l0) {
       return layer < w.wall_layers ? ParticleKind::wall : ParticleKind::dummy;
     };
     const auto group = static_cast<std::int32_t>(k);
-    if (!w.obstacle) {
+    if (!w.profile.points.empty()) {
+      // a profile: the 2D wall's layers in the x-z plane (coincident points once), at each y of the span;
+      // none behind a tank's faces, where the tank's layers are
+      std::vector<LayeredPoint> section;
+      NearPoints merged(l0 / 2);
+      for (const LayeredPoint& q : wall_points(w.profile, l0)) {
+        const Vec<3> r(q.x[0], 0, q.x[1]);
+        if (merged.near(r)) continue;
+        merged.add(r);
+        section.push_back(q);
+      }
+      profiles.emplace_back(k, NearPoints(0.75 * l0));
+      for (Real y : face_axis(w.lower[1], w.upper[1], l0))
+        for (const LayeredPoint& q : section) {
+          const Vec<3> r(q.x[0], y, q.x[1]);
+          if (behind_tanks(g, r)) continue;
+          p.add(r, kind_of(q.layer), group);
+          profiles.back().second.add(r);
+        }
+    } else if (!w.obstacle) {
       const auto xs = tank_axis(w.lower[0], w.upper[0], layers, false, l0);
       const auto ys = tank_axis(w.lower[1], w.upper[1], layers, false, l0);
       const auto zs = tank_axis(w.lower[2], w.upper[2], layers, true, l0);
@@ -242,9 +276,16 @@ ParticleSet<3> build_particles(const Geometry<3>& g, Real l0) {
         for (Real x : lattice_axis(block.lower[0], block.upper[0], l0)) {
           const Vec<3> r(x, y, z);
           bool in_tank = !any_tank, in_obstacle = false;
-          std::string obstacle;
+          std::string obstacle;  // how it overlaps which wall
           for (const auto& w : g.walls) {
-            if (!w.obstacle) {
+            if (!w.profile.points.empty()) {
+              if (r[1] > w.lower[1] - clear && r[1] < w.upper[1] + clear &&
+                  on_solid_side(w.profile, Vec<2>(x, z))) {
+                in_obstacle = true;
+                obstacle = "lies on the solid side of the profile " + w.label +
+                           " (if that is the water's side, its solid_side may be reversed)";
+              }
+            } else if (!w.obstacle) {
               in_tank = in_tank || (r[0] - w.lower[0] >= clear && w.upper[0] - r[0] >= clear &&
                                     r[1] - w.lower[1] >= clear && w.upper[1] - r[1] >= clear &&
                                     r[2] - w.lower[2] >= clear);
@@ -252,9 +293,14 @@ ParticleSet<3> build_particles(const Geometry<3>& g, Real l0) {
                            .all() &&
                        (w.outline.empty() || in_outline(w.outline, Vec<2>(x, y), clear))) {
               in_obstacle = true;
-              obstacle = w.label;
+              obstacle = "overlaps the obstacle " + w.label + " (within l0 / 4 of its faces)";
             }
           }
+          for (const auto& [wall, near] : profiles)
+            if (!in_obstacle && near.near(r)) {
+              in_obstacle = true;
+              obstacle = "is closer than 0.75 l0 to the particles of the profile " + g.walls[wall].label;
+            }
           if (!in_tank || in_obstacle) {
             if (!block.clip_to_walls) {
               if (!in_tank && outside.empty())
@@ -263,10 +309,7 @@ ParticleSet<3> build_particles(const Geometry<3>& g, Real l0) {
                     "within l0 / 4 of their faces)",
                     x, y, z);
               if (in_obstacle && overlap.empty())
-                overlap = fmt::format(
-                    "its particle at ({:.4g}, {:.4g}, {:.4g}) m overlaps the obstacle {} (within "
-                    "l0 / 4 of its faces)",
-                    x, y, z, obstacle);
+                overlap = fmt::format("its particle at ({:.4g}, {:.4g}, {:.4g}) m {}", x, y, z, obstacle);
             }
             continue;
           }
@@ -279,7 +322,7 @@ ParticleSet<3> build_particles(const Geometry<3>& g, Real l0) {
       problems.push_back(
           {key, outside + "; make the block smaller, or set clip_to_walls = true to drop such particles"});
     if (!overlap.empty())
-      problems.push_back({key, overlap + "; set clip_to_walls = true to leave the obstacle's volume dry"});
+      problems.push_back({key, overlap + "; set clip_to_walls = true to leave the wall's solid side dry"});
     if (outside.empty() && overlap.empty() && added == 0)
       problems.push_back({key, fmt::format("holds no fluid particle at l0 = {:g} m", l0)});
   }

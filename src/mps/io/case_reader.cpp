@@ -145,6 +145,13 @@ double estimated_particles(const Geometry<3>& g, Real l0) {
   for (const auto& w : g.walls) {
     const double layers = w.wall_layers + w.dummy_layers;
     const Vec<3> outer = (w.upper - w.lower).array().abs() / l0 + 2 * layers + 1;
+    if (!w.profile.points.empty()) {  // a profile: its length and span, by its layers
+      const auto& x = w.profile.points;
+      double length = w.profile.closed ? (x.front() - x.back()).norm() : 0;
+      for (std::size_t k = 0; k + 1 < x.size(); ++k) length += (x[k + 1] - x[k]).norm();
+      n += (length / l0 + 4 * layers) * layers * ((w.upper[1] - w.lower[1]) / l0 + 1);
+      continue;
+    }
     n += w.obstacle ? ((w.upper - w.lower).array().abs() / l0 + 1).prod()
                     : outer.prod() - (outer.array() - 2 * layers).prod();
   }

@@ -371,6 +371,22 @@ std::vector<WallFace> column_faces(const WallBox& b) {
   return faces;
 }
 
+/// A profile's faces: each segment of its polyline across its span, with its normal into the fluid (away
+/// from the solid side).
+std::vector<WallFace> profile_faces(const WallBox& b) {
+  std::vector<WallFace> faces;
+  const WallPolyline& line = b.profile;
+  const std::size_t n = line.points.size(), segments = line.closed ? n : n - 1;
+  const Vec<3> across(0, b.upper[1] - b.lower[1], 0);
+  for (std::size_t k = 0; k < segments; ++k) {
+    const Vec<2> a = line.points[k], e = line.points[(k + 1) % n] - a, t = e.normalized();
+    const Vec<2> fluid = line.solid_on_right ? Vec<2>(-t[1], t[0]) : Vec<2>(t[1], -t[0]);
+    faces.push_back(
+        {Vec<3>(a[0], b.lower[1], a[1]), Vec<3>(e[0], 0, e[1]), across, Vec<3>(fluid[0], 0, fluid[1])});
+  }
+  return faces;
+}
+
 /// A column's outline from `points` or from `centre` and `radius` (a regular polygon of `sides` vertices on
 /// the circle, by default the nearest whole number of l0 round it, at least 8, its first side centred on +x),
 /// counter-clockwise; refused unless convex.
@@ -441,6 +457,7 @@ void read_geometry(TableReader g, Case<3>& c) {
   auto walls = g.tables("wall");
   std::vector<bool> good(walls.size(), true);
   std::vector<std::pair<std::size_t, TableReader>> motions;  // of the obstacles that move
+  std::vector<std::size_t> spanless;                         // profiles across their tank
   for (std::size_t k = 0; k < walls.size(); ++k) {
     auto& w = walls[k];
     Wall<3> surface = named_wall<3>(w, k, wall_names);
@@ -454,11 +471,56 @@ void read_geometry(TableReader g, Case<3>& c) {
     box.wall_layers = static_cast<int>(w.integer("wall_layers", 1, between(1, 10)));
     box.dummy_layers = static_cast<int>(w.integer("dummy_layers", 2, between(0, 10)));
     if (shape == Shape::polyline) {
-      w.problem("type",
-                "a 3D case's walls are boxes (type = \"box\", a tank open at the top), obstacles "
-                "(type = \"obstacle\") and columns (type = \"column\") so far");
-      w.ignore_the_rest();
-      good[k] = false;
+      // a profile: a 2D wall in the x-z plane, extruded across y
+      box.obstacle = true;
+      WallPolyline& line = box.profile;
+      line.points = w.points("points", 2);
+      line.closed = w.boolean("closed", false);
+      line.solid_on_right = w.choice<bool>("solid_side", "right", {{"right", true}, {"left", false}});
+      line.wall_layers = box.wall_layers;
+      line.dummy_layers = box.dummy_layers;
+      line.sided = true;
+      good[k] = line.points.size() >= 2;
+      for (std::size_t v = 0; good[k] && v < line.points.size(); ++v) {
+        if (!line.closed && v + 1 == line.points.size()) break;
+        const Real length = (line.points[(v + 1) % line.points.size()] - line.points[v]).norm();
+        if (!(length > 0)) {
+          w.problem("points", fmt::format("points {} and {} coincide", v, (v + 1) % line.points.size()));
+          good[k] = false;
+        }
+      }
+      if (line.closed && line.points.size() < 3) {
+        w.problem("points", "a closed profile has at least 3 points");
+        good[k] = false;
+      }
+      if (w.has("span")) {
+        const Vec<2> span = w.point<2>("span", std::nullopt);
+        if (!(span[1] > span[0])) {
+          w.problem("span", "must be [y_min, y_max] with y_max > y_min");
+          good[k] = false;
+        }
+        box.lower[1] = span[0];
+        box.upper[1] = span[1];
+      } else {
+        spanless.push_back(k);  // across the tank: resolved once every wall is read
+      }
+      if (good[k]) {
+        box.lower[0] = box.upper[0] = line.points[0][0];
+        box.lower[2] = box.upper[2] = line.points[0][1];
+        for (const Vec<2>& x : line.points) {
+          box.lower[0] = std::min(box.lower[0], x[0]), box.upper[0] = std::max(box.upper[0], x[0]);
+          box.lower[2] = std::min(box.lower[2], x[1]), box.upper[2] = std::max(box.upper[2], x[1]);
+        }
+      }
+      for (const char* key : {"min", "max", "open_top"}) w.elsewhere(key, "type = \"box\" or \"obstacle\"");
+      for (const char* key : {"centre", "radius", "sides", "bottom", "top"})
+        w.elsewhere(key, "type = \"column\"");
+      if (w.has("motion")) {
+        w.problem("motion",
+                  "a 3D profile does not move so far (a 3D piston is a box obstacle with a motion)");
+        w.ignore_the_rest();
+      }
+      w.finish();
     } else if (shape == Shape::column) {
       box.obstacle = true;
       box.outline = read_outline(w, l0);
@@ -496,6 +558,7 @@ void read_geometry(TableReader g, Case<3>& c) {
         box.upper[2] = top;
       }
       for (const char* key : {"min", "max", "open_top"}) w.elsewhere(key, "type = \"box\" or \"obstacle\"");
+      for (const char* key : {"span", "closed", "solid_side"}) w.elsewhere(key, "type = \"polyline\"");
       if (w.has("motion")) {
         w.problem("motion", "a column does not move so far (a 3D piston is a box obstacle with a motion)");
         w.ignore_the_rest();
@@ -512,8 +575,10 @@ void read_geometry(TableReader g, Case<3>& c) {
       if (!box.obstacle && !w.boolean("open_top", true))
         w.problem("open_top", "a 3D tank is open at the top so far (open_top = true)");
       if (box.obstacle) w.elsewhere("open_top", "type = \"box\" (a tank)");
-      for (const char* key : {"points", "centre", "radius", "sides", "bottom", "top"})
+      for (const char* key : {"centre", "radius", "sides", "bottom", "top"})
         w.elsewhere(key, "type = \"column\"");
+      w.elsewhere("points", "type = \"column\" or \"polyline\"");
+      for (const char* key : {"span", "closed", "solid_side"}) w.elsewhere(key, "type = \"polyline\"");
       if (w.has("motion")) {
         if (box.obstacle) {
           motions.emplace_back(k, w.table("motion"));  // read once the wall's faces are known
@@ -530,10 +595,32 @@ void read_geometry(TableReader g, Case<3>& c) {
     c.run.walls.push_back(std::move(surface));
     c.geometry.walls.push_back(box);
   }
+  // a profile without a span runs across the tank its points lie in (the first, in the case's order)
+  for (std::size_t k : spanless) {
+    WallBox& b = c.geometry.walls[k];
+    if (!good[k]) continue;
+    const WallBox* across = nullptr;
+    for (std::size_t t = 0; t < c.geometry.walls.size() && !across; ++t) {
+      const WallBox& tank = c.geometry.walls[t];
+      if (!tank.obstacle && good[t] && b.lower[0] < tank.upper[0] && b.upper[0] > tank.lower[0])
+        across = &tank;
+    }
+    if (!across) {
+      walls[k].problem("span", "missing: a profile outside every tank needs its span [y_min, y_max]");
+      good[k] = false;
+      continue;
+    }
+    b.lower[1] = across->lower[1];
+    b.upper[1] = across->upper[1];
+  }
   // each obstacle inside a tank, standing on its floor or above it
   for (std::size_t k = 0; k < c.geometry.walls.size(); ++k) {
     const WallBox& b = c.geometry.walls[k];
     if (!good[k]) continue;
+    if (!b.profile.points.empty()) {
+      c.run.walls[k].faces = profile_faces(b);
+      continue;
+    }
     bool on_floor = false, inside = false, any_tank = false;
     for (std::size_t t = 0; t < c.geometry.walls.size(); ++t) {
       const WallBox& tank = c.geometry.walls[t];

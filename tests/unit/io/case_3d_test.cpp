@@ -398,6 +398,106 @@ max = [1.0, 0.1, 0.2]
   EXPECT_TRUE(has_problem(problems_of(absorbing), "geometry.wall[1].motion.absorption", "2D only"));
 }
 
+// A beach across the tank: the 2D profile from (0.2, 0) m up to the end wall at (0.4, 0.1) m (a 1:2 slope),
+// solid below it, extruded over the tank's width; the water kept off it, its face's loads from a hydrostatic
+// field as the wall sensors read them (each first-layer particle's pressure, l0 / 2 behind the face).
+const std::string beach = R"(
+[[geometry.wall]]
+name = "beach"
+type = "polyline"
+points = [[0.2, 0.0], [0.4, 0.1]]
+[[sensor]]
+name = "Fx_beach"
+type = "wall_force"
+wall = "beach"
+component = "fx"
+[[sensor]]
+name = "Fz_beach"
+type = "wall_force"
+wall = "beach"
+component = "fz"
+[[sensor]]
+name = "P_beach"
+type = "wall_pressure"
+wall = "beach"
+point = [0.3, 0.1, 0.05]
+)";
+
+TEST(Case3d, AProfileAcrossTheTankIsABeach) {
+  const std::string text = tank + beach;
+  // the water over the beach is refused unless clipped; a solid side the wrong way round is named
+  EXPECT_TRUE(has_problem(problems_of(text), "geometry.fluid[0]", "the profile 'beach'"));
+  std::string reversed = text;
+  reversed.replace(reversed.find("[[0.2, 0.0], [0.4, 0.1]]"), 24,
+                   "[[0.2, 0.0], [0.4, 0.1]]\nsolid_side = \"left\"");
+  EXPECT_TRUE(has_problem(problems_of(reversed), "geometry.fluid[0]", "its solid_side may be reversed"));
+  Case<3> c = std::get<Case<3>>(load_text(text, {"geometry.fluid[0].clip_to_walls=true"}));
+  const Real l0 = 0.02, rho = 1000, g = 9.81, h = 0.2;
+  const Wall<3>& w = c.run.walls[1];
+  ASSERT_EQ(w.faces.size(), 1u);
+  const Vec<3> n = w.faces[0].normal;  // into the water: up the slope's normal
+  EXPECT_NEAR(n[0], -1 / std::sqrt(5.0), 1e-12);
+  EXPECT_NEAR(n[2], 2 / std::sqrt(5.0), 1e-12);
+  EXPECT_NEAR(w.faces[0].edge_v[1], 0.2, 1e-12);  // across the whole tank
+  // its particles: 3 layers of round(0.2236 / l0) = 11 along the slope, at each of the 10 y of the width,
+  // but those under the floor or behind the end wall (the tank's layers are there)
+  const Real length = std::sqrt(0.05), step = length / 11;
+  const Vec<2> t(2 / std::sqrt(5.0), 1 / std::sqrt(5.0)), solid(t[1], -t[0]);
+  Index expected = 0, first_layer = 0;
+  for (int m = 0; m < 3; ++m)
+    for (int k = 0; k < 11; ++k) {
+      const Vec<2> x = Vec<2>(0.2, 0.0) + (k + 0.5) * step * t + (m + 0.5) * l0 * solid;
+      if (x[1] >= 0 && x[0] <= 0.4) expected += 10, first_layer += m == 0 ? 10 : 0;
+    }
+  Index beach_particles = 0, wet_below = 0, wet_near = 0;
+  std::vector<Vec<3>> solid_particles;
+  for (Index i = 0; i < c.particles.size(); ++i)
+    if (c.particles.group[i] == 1 && c.particles.kind[i] != ParticleKind::fluid) {
+      ++beach_particles;
+      solid_particles.push_back(c.particles.position[i]);
+    }
+  for (Index i = 0; i < c.particles.size(); ++i) {
+    const Vec<3>& x = c.particles.position[i];
+    if (c.particles.kind[i] != ParticleKind::fluid) continue;
+    // under the slope, or closer than 0.75 l0 to its particles (the 2D walls' rule)
+    wet_below += x[0] > 0.2 && x[2] < (x[0] - 0.2) / 2;
+    for (const Vec<3>& y : solid_particles)
+      if ((x - y).norm() < 0.75 * l0) {
+        ++wet_near;
+        break;
+      }
+  }
+  EXPECT_EQ(beach_particles, expected);
+  EXPECT_EQ(first_layer, 100);  // the toe's first particle is under the floor: 10 of 11 along the slope
+  EXPECT_EQ(wet_below, 0);
+  EXPECT_EQ(wet_near, 0);
+  EXPECT_EQ(crossing(w, Vec<3>(0.3, 0.1, 0.07), Vec<3>(0.3, 0.1, 0.03)), SurfaceCrossing::into_solid);
+  // the hydrostatic field: the water pushes the slope along -n with the pressure of its first layer,
+  // (l0 / 2) n_z lower than the face, over the 10 parts of the face it stands for (from the toe's one on)
+  for (Index i = 0; i < c.particles.size(); ++i)
+    c.particles.pressure[i] = rho * g * std::max<Real>(0, h - c.particles.position[i][2]);
+  std::vector<Real> v;
+  for (const auto& s : c.run.sensors) v.push_back(measure(s, c.particles, l0));
+  const Real top = 0.1, toe = step / std::sqrt(5.0);  // the face's heights from the toe's part up
+  const Real mean = rho * g * (h - (toe + top) / 2 + (l0 / 2) * n[2]);
+  const Real push = mean * (length - step) * 0.2;  // [N]
+  std::printf("beach in a hydrostatic field: Fx %.4f N against %.4f, Fz %.4f N against %.4f, P %.2f Pa\n",
+              v[5], -n[0] * push, v[6], -n[2] * push, v[7]);
+  EXPECT_NEAR(v[5], -n[0] * push, 1e-9 * push);
+  EXPECT_NEAR(v[6], -n[2] * push, 1e-9 * push);
+  // the probe on the face at z = 0.05 m reads its first-layer particles, (l0 / 2) n_z lower on average
+  EXPECT_NEAR(v[7], rho * g * (h - 0.05 + (l0 / 2) * n[2]), 0.01 * rho * g * (h - 0.05));
+  // a moving profile, and keys of another type
+  EXPECT_TRUE(has_problem(problems_of(text + "[geometry.wall.motion]\ntype = \"translation\"\n",
+                                      {"geometry.fluid[0].clip_to_walls=true"}),
+                          "geometry.wall[1].motion", "does not move"));
+  std::string boxed = text;
+  boxed.replace(boxed.find("points = [[0.2, 0.0], [0.4, 0.1]]"), 33,
+                "points = [[0.2, 0.0], [0.4, 0.1]]\nradius = 1.0");
+  EXPECT_TRUE(has_problem(problems_of(boxed, {"geometry.fluid[0].clip_to_walls=true"}),
+                          "geometry.wall[1].radius", "type = \"column\""));
+}
+
 TEST(Case3d, WhatA3dCaseRefusesNamesItsKey) {
   // a 2D point in a 3D case, and a 3D point in a 2D case
   EXPECT_TRUE(has_problem(problems_of(with("max = [0.4, 0.2, 0.2]", "max = [0.4, 0.2]")),
@@ -409,7 +509,7 @@ TEST(Case3d, WhatA3dCaseRefusesNamesItsKey) {
   EXPECT_TRUE(has_problem(problems_of(tank + "[[body]]\nname = \"b\"\n"), "body[0]", "2D only"));
   EXPECT_TRUE(has_problem(problems_of(with("type = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.4, 0.2, 0.3]",
                                            "type = \"polyline\"\npoints = [[0.0, 0.0], [1.0, 0.0]]")),
-                          "geometry.wall[0].type", "boxes"));
+                          "geometry.wall[0].span", "outside every tank"));
   EXPECT_TRUE(has_problem(problems_of(with("max = [0.4, 0.2, 0.3]",
                                            "max = [0.4, 0.2, 0.3]\nmotion = { type = \"translation\" }")),
                           "geometry.wall[0].motion", "a 3D tank does not move"));
