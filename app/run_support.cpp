@@ -296,14 +296,15 @@ void print_case_facts(const Case<Dim>& c) {
         "scheme      {}: c_s = {:g} m/s, delta_t = l0 / c_s = {:.4g} s, C_r = c_s dt / l0 = {:.3g} "
         "(gamma = C_r^2 = {:.3g}), alpha = {:g}\n",
         c.scheme, s.source.c_s, delta_t, courant, courant * courant, s.alpha);
-  fmt::print(
-      "            free surface: {}, P = 0 {}, gradient: {}\n",
-      s.free_surface.method == FreeSurfaceMethod::npcd ? "NPCD" : "number density",
-      s.free_surface.pressure == SurfacePressure::zero ? "at the surface particles"
-      : s.free_surface.pressure == SurfacePressure::extrapolated
-          ? "l0 / 2 beyond the surface particles (extrapolated)"
-          : "l0 / 2 beyond the surface particles (hydrostatic)",
-      s.gradient.method == GradientMethod::corrected ? "corrected (Wang et al. 2017)" : "zeroth order");
+  fmt::print("            free surface: {}, P = 0 {}, gradient: {}, its reference {}\n",
+             s.free_surface.method == FreeSurfaceMethod::npcd ? "NPCD" : "number density",
+             s.free_surface.pressure == SurfacePressure::zero ? "at the surface particles"
+             : s.free_surface.pressure == SurfacePressure::extrapolated
+                 ? "l0 / 2 beyond the surface particles (extrapolated)"
+                 : "l0 / 2 beyond the surface particles (hydrostatic)",
+             s.gradient.method == GradientMethod::corrected ? "corrected (Wang et al. 2017)" : "zeroth order",
+             s.gradient.reference == GradientReference::own ? "the particle's own pressure"
+                                                            : "the neighbours' minimum");
   fmt::print("time        dt = {:g} s, end = {:g} s, {} steps, snapshots every {:g} s\n", dt, c.run.time.end,
              std::llround(c.run.time.end / dt), c.run.time.output_interval);
   Real low = INFINITY, high = -INFINITY;

@@ -72,4 +72,9 @@ add_test(NAME validation.roll_decay
          COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validation/floating_box/roll_decay.py --mps $<TARGET_FILE:mps>
                  --out ${PROJECT_BINARY_DIR}/validation/roll_decay)
 set_tests_properties(validation.roll_decay PROPERTIES LABELS "validation;long" TIMEOUT 10800 PROCESSORS 2)
+# the box at rest and the still tank's own surface slope at l0 = 5 and 3.5 mm (issue 27)
+add_test(NAME validation.still_box_resolution
+         COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/validation/floating_box/still_resolution.py --mps $<TARGET_FILE:mps>
+                 --out ${PROJECT_BINARY_DIR}/validation/still_box_resolution)
+set_tests_properties(validation.still_box_resolution PROPERTIES LABELS "validation;long" TIMEOUT 7200 PROCESSORS 2)
 mps_validation(schemes schemes long 5400)

@@ -66,7 +66,9 @@ def run_case(args, case, sets=()):
 def surface_condition(case):
     """How a resolved case puts the free surface's P = 0, for plot titles."""
     where = case.get("free_surface", {}).get("pressure", "zero")
-    return "P = 0 at the surface particles" if where == "zero" else "P = 0 l0/2 beyond the surface particles (extrapolated)"
+    if where == "zero":
+        return "P = 0 at the surface particles"
+    return f"P = 0 l0/2 beyond the surface particles ({where})"
 
 
 class Checks:

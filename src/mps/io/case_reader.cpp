@@ -89,8 +89,12 @@ void read_pressure(TableReader& r, Case<Dim>& c) {
   step.gradient.method = parts.gradient;
   step.gradient.min_eigenvalue = r.number("gradient_min_eigenvalue", 0.05, between(0, 2));
   step.gradient.surface_fallback = r.boolean("gradient_surface_fallback", true);
+  // 3D: the particle's own pressure. With the neighbours' minimum the gradient gains (P_i - Phat_i) C_i sum_j
+  // r_ij / |r_ij|^2 w_ij, which averages to nothing where the neighbours stand evenly round a particle but
+  // held the top rows of 3D still water up, whose neighbours all lie below: the pressure fell 12 to 21% short
+  // of hydrostatic (docs/validation.md, "3D still water")
   step.gradient.reference =
-      r.choice<GradientReference>("gradient_reference", "minimum",
+      r.choice<GradientReference>("gradient_reference", Dim == 3 ? "own" : "minimum",
                                   {{"minimum", GradientReference::minimum}, {"own", GradientReference::own}});
   step.source.gamma = r.number("gamma", 0.01, positive);
   step.source.c_s = r.number("c_s", 2.0, positive);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "../lattice.hpp"
@@ -120,6 +121,47 @@ Vec<D> linear_field_gradient(Real jitter, GradientMethod method, const Vec<D>& g
   return pressure_gradient_at(test::central_particle(p), s, std::span<const Real>(pressure), n0, settings,
                               AnyNeighbor{})
       .gradient;
+}
+
+// Still water, P = rho g (top - z), on a disordered lattice block (each coordinate moved by up to 0.1 l0):
+// over the particles below the top rows' reach, the corrected gradient with the particle's own pressure as
+// reference is exact for the linear field, while the neighbours' minimum adds (P_i - P_min) C_i sum_j r_ij /
+// r_ij^2 w_ij, a push away from the nearest neighbours that averages to nothing only where the neighbours
+// stand evenly (docs/validation.md, "3D still water").
+TYPED_TEST(Operators, TheOwnPressureReferenceIsExactForStillWaterOnADisorderedLattice) {
+  constexpr int D = TypeParam::value;
+  const int n = D == 2 ? 14 : 8;
+  auto p = test::lattice<D>(n, l0, 0.1, 5);
+  NeighborSearch<D> search({2.1 * l0}, {});
+  search.update(p, false, true);
+  const Stencil<D> s{p.position, search.list(2.1 * l0), Weight(2.1 * l0)};
+  const Real rho_g = 9810, top = n * l0, n0 = lattice_reference<D>(2.1 * l0, l0).n0;
+  std::vector<Real> pressure(p.size());
+  for (Index i = 0; i < p.size(); ++i) pressure[i] = rho_g * (top - p.position[i][D - 1]);
+  GradientSettings g;
+  g.method = GradientMethod::corrected;
+  g.min_eigenvalue = 0;
+  Real own = 0, minimum = 0, largest = 0;
+  int count = 0;
+  for (Index i = 0; i < p.size(); ++i) {
+    if (!test::interior(p, i, n, l0, 2.2 * l0)) continue;
+    g.reference = GradientReference::own;
+    const Real z_own =
+        pressure_gradient_at(i, s, std::span<const Real>(pressure), n0, g, AnyNeighbor{}).gradient[D - 1];
+    g.reference = GradientReference::minimum;
+    const Real z_min =
+        pressure_gradient_at(i, s, std::span<const Real>(pressure), n0, g, AnyNeighbor{}).gradient[D - 1];
+    EXPECT_NEAR(z_own, -rho_g, 1e-9 * rho_g) << "particle " << i;
+    own += -z_own / rho_g, minimum += -z_min / rho_g;
+    largest = std::max(largest, std::abs(z_min / rho_g + 1));
+    ++count;
+  }
+  ASSERT_GT(count, 0);
+  std::printf(
+      "%dD still water on a disordered lattice, %d particles: mean -dP/dz / (rho g) %.4f (own), %.4f "
+      "(minimum; the largest departure %.3f)\n",
+      D, count, own / count, minimum / count, largest);
+  EXPECT_GT(largest, 0.02);  // the minimum's term is not small particle by particle
 }
 
 TYPED_TEST(Operators, ZerothOrderGradientIsExactOnTheLatticeOnly) {

@@ -57,8 +57,9 @@ ax[2].set_xlabel("t [s]"), ax[2].set_ylabel("speed [m/s]"), ax[2].set_title("flu
 for a in ax:
     a.axvspan(t[-1] - 0.5, t[-1], color="0.92", zorder=0)
 fig.suptitle(f"3D still water ({case['case']['name']}), {summary['scheme']}, h = {h} m, l0 = {l0} m, "
-             f"dt = {case['time']['dt']} s, c_s = {case['pressure']['c_s']} m/s, {v.surface_condition(case)}; "
-             f"shaded: averaged", fontsize=9)
+             f"dt = {case['time']['dt']} s, c_s = {case['pressure']['c_s']} m/s,\n{v.surface_condition(case)}, "
+             f"gradient reference: {case['pressure'].get('gradient_reference', 'minimum')}; shaded: averaged",
+             fontsize=9)
 fig.tight_layout()
 fig.savefig(os.path.join(folder, "still_water_3d.png"), dpi=110)
 v.publish(args.images, os.path.join(folder, "still_water_3d.png"), "still_water_3d.png")
