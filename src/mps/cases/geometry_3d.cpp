@@ -164,8 +164,6 @@ class NearPoints {
   std::unordered_map<long long, std::vector<Vec<3>>> grid_;
 };
 
-}  // namespace
-
 /// Whether x lies behind a tank's faces (in its layers or beyond: outside its inner box, or under its floor).
 bool behind_tanks(const Geometry<3>& g, const Vec<3>& x) {
   bool any = false;
@@ -178,6 +176,8 @@ bool behind_tanks(const Geometry<3>& g, const Vec<3>& x) {
   }
   return any;
 }
+
+}  // namespace
 
 ParticleSet<3> build_particles(const Geometry<3>& g, Real l0) {
   ParticleSet<3> p;
