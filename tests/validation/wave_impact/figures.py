@@ -227,7 +227,7 @@ if WALL_PART:
     v.publish(images, os.path.join(args.out, "wave_impact_g1.png"), "wave_impact_g1.png")
 if FLUME_PART:
     # the flume's gauges
-    fig, ax = plt.subplots(1, 1, figsize=(10, 4))
+    fig, ax = plt.subplots(1, 1, figsize=(11, 6.5))
     for (s, dt), f in flume.items():
         if f is None:
             continue
@@ -243,18 +243,18 @@ if FLUME_PART:
         fr = sorted(fr, key=lambda g: g["x"])
         line, = ax.plot([x["x"] for x, ok in zip(fr, wave) if ok], [x["height"] for x, ok in zip(fr, wave) if ok],
                         "o-" if dt == "2e-3" else "s--",
-                        label=f"{s}, dt = {dt} s" + ("" if all(wave) else " (x: not wave heights, the counted period off by "
-                                                                      "over 10% there or nearer the piston)"))
+                        label=f"{s}, dt = {dt} s" + ("" if all(wave) else " (x: not wave heights)"))
         if not all(wave):
             ax.plot([x["x"] for x, ok in zip(fr, wave) if not ok], [x["height"] for x, ok in zip(fr, wave) if not ok],
                     "x", color=line.get_color(), ms=8)
     ax.axhline(height, color="k", ls="--", lw=0.8, label="linear piston theory")
     ax.set_xlabel("x [m] (from the piston)"), ax.set_ylabel("mean wave height H [m]")
-    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
-    ax.set_title(f"wave flume (cases/wave_flume.toml): the mean wave height along the flume, l0 = 0.01 m,\n{settings}",
-                 fontsize=10)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
+    ax.set_title(f"wave flume (cases/wave_flume.toml): the mean wave height along the flume, l0 = 0.01 m,\n{settings}"
+                 "\n(x: a gauge whose counted mean period is off the wave maker's by over 10%, there or nearer the "
+                 "piston: not a wave height)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(os.path.join(args.out, "wave_flume_schemes.png"), dpi=110)
+    fig.savefig(os.path.join(args.out, "wave_flume_schemes.png"), dpi=110, bbox_inches="tight")
     plt.close(fig)
     v.publish(images, os.path.join(args.out, "wave_flume_schemes.png"), "wave_flume_schemes.png")
 
