@@ -284,6 +284,22 @@ Wall<Dim> named_wall(TableReader& w, std::size_t k, std::set<std::string>& names
   return surface;
 }
 
+/// A polyline wall's own keys (`points`, `closed`, `solid_side`) with the layers read before, as a 2D wall
+/// and a 3D profile share them; false when two consecutive points coincide (reported with the key).
+bool read_polyline(TableReader& w, int wall_layers, int dummy_layers, WallPolyline& line) {
+  line.points = w.points("points", 2);
+  line.closed = w.boolean("closed", false);
+  line.solid_on_right = w.choice<bool>("solid_side", "right", {{"right", true}, {"left", false}});
+  line.wall_layers = wall_layers;
+  line.dummy_layers = dummy_layers;
+  for (std::size_t v = 0; v + 1 < line.points.size(); ++v)
+    if (!((line.points[v + 1] - line.points[v]).norm() > 0)) {
+      w.problem("points", fmt::format("points {} and {} coincide", v, v + 1));
+      return false;
+    }
+  return true;
+}
+
 }  // namespace
 
 void read_geometry(TableReader g, Case<2>& c) {
@@ -305,16 +321,7 @@ void read_geometry(TableReader g, Case<2>& c) {
         w.problem("max", "must be greater than min in every component");
       line = box_wall(lower, upper, w.boolean("open_top", true), wall_layers, dummy_layers);
     } else {
-      line.points = w.points("points", 2);
-      line.closed = w.boolean("closed", false);
-      line.solid_on_right = w.choice<bool>("solid_side", "right", {{"right", true}, {"left", false}});
-      line.wall_layers = wall_layers;
-      line.dummy_layers = dummy_layers;
-      for (std::size_t v = 0; v + 1 < line.points.size(); ++v)
-        if (!((line.points[v + 1] - line.points[v]).norm() > 0)) {
-          w.problem("points", fmt::format("points {} and {} coincide", v, v + 1));
-          break;
-        }
+      read_polyline(w, wall_layers, dummy_layers, line);
     }
     line.label = surface.label();
     line.sided = shape == Shape::polyline;
@@ -474,20 +481,11 @@ void read_geometry(TableReader g, Case<3>& c) {
       // a profile: a 2D wall in the x-z plane, extruded across y
       box.obstacle = true;
       WallPolyline& line = box.profile;
-      line.points = w.points("points", 2);
-      line.closed = w.boolean("closed", false);
-      line.solid_on_right = w.choice<bool>("solid_side", "right", {{"right", true}, {"left", false}});
-      line.wall_layers = box.wall_layers;
-      line.dummy_layers = box.dummy_layers;
+      good[k] = read_polyline(w, box.wall_layers, box.dummy_layers, line) && line.points.size() >= 2;
       line.sided = true;
-      good[k] = line.points.size() >= 2;
-      for (std::size_t v = 0; good[k] && v < line.points.size(); ++v) {
-        if (!line.closed && v + 1 == line.points.size()) break;
-        const Real length = (line.points[(v + 1) % line.points.size()] - line.points[v]).norm();
-        if (!(length > 0)) {
-          w.problem("points", fmt::format("points {} and {} coincide", v, (v + 1) % line.points.size()));
-          good[k] = false;
-        }
+      if (good[k] && line.closed && !((line.points.front() - line.points.back()).norm() > 0)) {
+        w.problem("points", fmt::format("points {} and 0 coincide", line.points.size() - 1));
+        good[k] = false;
       }
       if (line.closed && line.points.size() < 3) {
         w.problem("points", "a closed profile has at least 3 points");

@@ -94,11 +94,15 @@ bool has_problem(const std::vector<InputProblem>& problems, const std::string& k
   return false;
 }
 
-std::string with(const std::string& from, const std::string& to) {
-  std::string text = tank;
+/// `text` with its first `from` replaced by `to`.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+std::string with(const std::string& from, const std::string& to) {
+  return replaced(tank, from, to);
 }
 
 TEST(Case3d, TheCaseFileChoosesTheDimension) {
@@ -427,9 +431,8 @@ TEST(Case3d, AProfileAcrossTheTankIsABeach) {
   const std::string text = tank + beach;
   // the water over the beach is refused unless clipped; a solid side the wrong way round is named
   EXPECT_TRUE(has_problem(problems_of(text), "geometry.fluid[0]", "the profile 'beach'"));
-  std::string reversed = text;
-  reversed.replace(reversed.find("[[0.2, 0.0], [0.4, 0.1]]"), 24,
-                   "[[0.2, 0.0], [0.4, 0.1]]\nsolid_side = \"left\"");
+  const std::string reversed =
+      replaced(text, "[[0.2, 0.0], [0.4, 0.1]]", "[[0.2, 0.0], [0.4, 0.1]]\nsolid_side = \"left\"");
   EXPECT_TRUE(has_problem(problems_of(reversed), "geometry.fluid[0]", "its solid_side may be reversed"));
   Case<3> c = std::get<Case<3>>(load_text(text, {"geometry.fluid[0].clip_to_walls=true"}));
   const Real l0 = 0.02, rho = 1000, g = 9.81, h = 0.2;
@@ -491,9 +494,8 @@ TEST(Case3d, AProfileAcrossTheTankIsABeach) {
   EXPECT_TRUE(has_problem(problems_of(text + "[geometry.wall.motion]\ntype = \"translation\"\n",
                                       {"geometry.fluid[0].clip_to_walls=true"}),
                           "geometry.wall[1].motion", "does not move"));
-  std::string boxed = text;
-  boxed.replace(boxed.find("points = [[0.2, 0.0], [0.4, 0.1]]"), 33,
-                "points = [[0.2, 0.0], [0.4, 0.1]]\nradius = 1.0");
+  const std::string boxed =
+      replaced(text, "points = [[0.2, 0.0], [0.4, 0.1]]", "points = [[0.2, 0.0], [0.4, 0.1]]\nradius = 1.0");
   EXPECT_TRUE(has_problem(problems_of(boxed, {"geometry.fluid[0].clip_to_walls=true"}),
                           "geometry.wall[1].radius", "type = \"column\""));
 }

@@ -112,11 +112,11 @@ c.report("the tank's own surface slope at the box's place, RMS, 5 -> 3.5 mm [deg
 
 plt = v.pyplot()
 fig, axes = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
-for l0, style in zip(SPACINGS, ("-", "-")):
+for l0 in SPACINGS:
     d = runs[("box", l0)][1]
     e = runs[("tank", l0)][1]
-    axes[0].plot(d["t"], d["roll"], style, lw=0.8, label=f"l0 = {l0 * 1e3:g} mm (largest {facts[l0]['roll_max']:.2f} deg)")
-    axes[1].plot(e["t"], facts[l0]["slope"], style, lw=0.8,
+    axes[0].plot(d["t"], d["roll"], lw=0.8, label=f"l0 = {l0 * 1e3:g} mm (largest {facts[l0]['roll_max']:.2f} deg)")
+    axes[1].plot(e["t"], facts[l0]["slope"], lw=0.8,
                  label=f"l0 = {l0 * 1e3:g} mm (RMS over [1, 5] s {facts[l0]['slope_rms']:.2f} deg)")
 for ax in axes:
     ax.axhline(1, color="k", ls="--", lw=0.6)

@@ -7,7 +7,6 @@ w = r_e / r - 1; surface particles zeroth order when the corrected form is used)
   zeroth-own       the same with Phat_i = P_i
   corrected-minimum  C_i sum_j (P_j - Phat_i) r_ij / r_ij^2 w_ij, C_i = [sum_j w_ij r_ij r_ij^T / r_ij^2]^-1
   corrected-own    the same with Phat_i = P_i: exact for a linear field
-(and the run's own, where it is "minimum-inner": the own on the surface particles and next to them)
 Water on average at rest needs the run's own gradient to carry its weight (1.00). Then by layers of 2 l0 from the
 floor: the particles, the surface particles among them, the run's gradient and the pressure's own (corrected,
 own reference; zeroth order on the surface particles, as the run takes them), and the reference term's share
@@ -70,9 +69,6 @@ for folder in args.runs:
             for v in VARIANTS:
                 sums[v].append(value[v])
             own = value["corrected-own" if gradient == "corrected" else "zeroth-own"]
-            if reference == "minimum-inner":  # the own on the surface and next to it, the minimum elsewhere
-                near = surface[i] or bool(surface[carry][m].any())
-                value[run_variant] = value[f"{gradient}-{'own' if near else 'minimum'}"]
             layers.setdefault(int(x[i, -1] // (2 * l0)), []).append((surface[i], -value[run_variant] / (rho * g),
                                                                      -own / (rho * g)))
         for v in VARIANTS:
@@ -81,8 +77,8 @@ for folder in args.runs:
           + ", ".join(f"{t:g}" for t, _ in snaps) + " s")
     for v in VARIANTS:
         print(f"  {v:18s} {np.mean(ratios[v]):.3f}  ({', '.join(f'{a:.3f}' for a in ratios[v])})")
-    print(f"  by layer (mean -dP/dz / (rho g) of each layer's particles; the reference term's share is the run's "
-          f"minus the own):")
+    print("  by layer (mean -dP/dz / (rho g) of each layer's particles; the reference term's share is the run's "
+          "minus the own):")
     for k in sorted(layers):
         a = np.array(layers[k], dtype=float)
         print(f"    z {2 * k * l0:.3f} to {2 * (k + 1) * l0:.3f} m: {len(a) / len(snaps):6.0f} particles "
